@@ -88,7 +88,8 @@ def lle_estimate(log_stretch, period):
     running = np.cumsum(ls, axis=1) / elapsed
     lle = running[:, -1].copy()
     half = running[:, p // 2 :]
-    unc = np.max(np.abs(half - lle[:, None]), axis=1)
+    with np.errstate(invalid="ignore"):
+        unc = np.max(np.abs(half - lle[:, None]), axis=1)
     bad = np.any(~np.isfinite(ls), axis=1)
     lle[bad], unc[bad] = np.nan, np.nan
     return lle, unc
