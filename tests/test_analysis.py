@@ -123,6 +123,7 @@ def test_regions_table():
     assert reg[-1]["boundary_kmh"] is None
 
 
+@pytest.mark.slow
 def test_half_car_short_transient_is_transient_and_default_is_periodic():
     """SPEC section 6: h = 15 mm gives period-1 after 60 s; a 5 s transient is not converged."""
     speeds = rc.kmh_to_ms(np.array([37.5, 54.2, 67.2]))
@@ -142,6 +143,7 @@ def test_lyapunov_lanes_do_not_change_the_section(short):
     np.testing.assert_array_equal(a["section"].values, b["section"].values)
 
 
+@pytest.mark.slow
 def test_continuation_sweep_runs_in_order(short):
     speeds = rc.kmh_to_ms(np.array([40.0, 41.0, 42.0]))
     down = an.constant_sweep(speeds, numerics=short, mode="down")

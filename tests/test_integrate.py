@@ -1,6 +1,8 @@
 """Integrators: order of convergence, agreement with DOP853, batching, status, passes."""
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -126,12 +128,25 @@ def test_history_path_matches_strobe_kernel(short):
                                sec["section"].values[0], rtol=0, atol=1e-12)  # fmt: skip
 
 
+_MEMORY_PROBE = """
+import resource, numpy as np, ridechaos as rc
+def peak():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB
+speeds = np.linspace(5.0, 30.0, 256)
+rc.strobe_sweep(speeds, numerics=rc.Numerics(steps_per_period=16, periods=5, transient=1.0))
+before = peak()
+rc.strobe_sweep(speeds, numerics=rc.Numerics(steps_per_period=2048, periods=5, transient=10.0))
+print(before, peak())
+"""
+
+
 def test_memory_does_not_grow_with_steps():
-    small = rc.strobe_sweep([10.0], numerics=rc.Numerics(steps_per_period=16, periods=5,
-                                                         transient=1.0))  # fmt: skip
-    big = rc.strobe_sweep([10.0], numerics=rc.Numerics(steps_per_period=512, periods=5,
-                                                       transient=1.0))  # fmt: skip
-    assert small["section"].nbytes == big["section"].nbytes
+    """256 trajectories x about 2.5e5 steps: stored states would take 4 GiB; the peak resident
+    memory of a fresh process must not grow by more than 64 MiB over a 16-step run."""
+    out = subprocess.run([sys.executable, "-c", _MEMORY_PROBE], capture_output=True, text=True,
+                         check=True)  # fmt: skip
+    before, after = map(float, out.stdout.split())
+    assert after - before < 64.0, (before, after)
 
 
 @pytest.mark.parametrize("direction", ["accelerate", "decelerate"])

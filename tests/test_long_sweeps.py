@@ -34,8 +34,10 @@ def test_random_valid_configurations_give_finite_deterministic_results(h, s1, s2
     a = rc.strobe_sweep(speeds, veh, road, num)
     b = rc.strobe_sweep(speeds, veh, road, num)
     assert a["section"].shape == (len(speeds), 4, 8)
-    ok = a["status"].values == 0
-    assert np.all(np.isfinite(a["section"].values[ok]))
+    # humps up to 30 mm, steps fine enough for the wheel hop: every lane must run to the end
+    assert np.all(a["status"].values == 0)
+    assert np.all(np.isfinite(a["section"].values))
+    assert np.any(a["section"].values != 0.0) or h == 0.0
     np.testing.assert_array_equal(a["section"].values, b["section"].values)
 
 

@@ -9,6 +9,8 @@ import pytest
 from ridechaos.cli import main
 from ridechaos.reproduce import CASES
 
+pytestmark = pytest.mark.slow  # the whole --quick reproduction, about a minute
+
 FIGURES = ["fig08_constant_bifurcation", "fig08_constant_bifurcation_short_transient",
            "fig09_constant_x_b_37p50kmh", "fig10_constant_x_b_54p20kmh",
            "fig11_constant_x_b_67p20kmh", "fig12_decelerate_pass", "fig12_decelerate_quasistatic",
@@ -54,6 +56,10 @@ def test_claims_table_holds_every_claim_of_the_paper(run):
         for r, (motion, lo, hi) in zip(mine, meta["claims"], strict=True):
             assert r["claim"] == f"{motion} {lo:.2f}-{hi:.2f} km/h"
             assert r["verdict"] in ("agrees", "partly", "differs")
+    # README and docs/reproduction.md: the two periodic claims agree, the eight others differ
+    verdicts = [(r["claim"].split()[0], r["verdict"]) for r in rows]
+    assert sorted(v for _, v in verdicts) == ["agrees"] * 2 + ["differs"] * 8
+    assert all((m == "periodic") == (v == "agrees") for m, v in verdicts)
 
 
 def test_regions_and_sensitivity_tables(run):

@@ -55,7 +55,9 @@ def _check_y0(y0, m: int) -> np.ndarray:
         raise ValueError(f"initial state must have shape (8,) or ({m}, 8), got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise ValueError("initial state must be finite")
-    return np.ascontiguousarray(arr)
+    # always a fresh, writable, C-ordered copy: a read-only input would make Numba compile
+    # the kernels a second time for read-only arrays
+    return np.array(arr, dtype=float, order="C", copy=True)
 
 
 def _pack_vehicles(vehicles, m, active):
@@ -100,7 +102,7 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
         With ``lyapunov``: log growth of a shadow's separation over the period ending at each
         sample (sum / time = largest Lyapunov exponent); NaN otherwise.
     """
-    v = np.ascontiguousarray(np.atleast_1d(np.asarray(speeds, dtype=float)))
+    v = np.array(np.atleast_1d(np.asarray(speeds, dtype=float)), order="C", copy=True)
     if v.ndim != 1 or v.size == 0:
         raise ValueError("speeds must be a non-empty 1-D array")
     if not (np.all(np.isfinite(v)) and np.all(v > 0)):
@@ -233,7 +235,7 @@ def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
     tol = 1e-9 * road.period / numerics.steps_per_period
     pass_kernel(y, p, fast, act, road.pack(), vehicle.wheelbase, float(road.start), xb, cv,
                 cs, profile.duration, dt, tol, sec_t, sec_v, sec_y, n_sec, final,
-                status)  # fmt: skip
+                status, 0)  # fmt: skip
     n = int(n_sec[0])
     cfg = configuration(vehicle, road, numerics, active, profile=profile.to_dict())
     attrs = _attrs(cfg, "variable-speed pass")

@@ -154,8 +154,12 @@ def integrate_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, d
 
 @nb.njit(parallel=True, cache=True)
 def pass_kernel(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, tol,
-                sec_t, sec_v, sec_y, n_sec, final, status):  # fmt: skip
-    """Run ``M`` variable-speed passes in parallel (one per parameter set / initial state)."""
+                sec_t, sec_v, sec_y, n_sec, final, status, no_history):  # fmt: skip
+    """Run ``M`` variable-speed passes in parallel (one per parameter set / initial state).
+
+    ``no_history`` is 0; it reaches ``integrate_one`` as its ``decimate`` (keep no history)
+    through an argument, so that ``integrate_one`` is compiled once for an ``int64`` there, the
+    signature ``simulate_history`` uses, not a second time for the literal 0."""
     m_total = y0.shape[0]
     for j in nb.prange(m_total):
         pj = np.empty((L.N_PARAM, 1))
@@ -164,7 +168,7 @@ def pass_kernel(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt,
         ht = np.empty(0)
         hy = np.empty((0, L.N_STATE))
         st, _, ns = integrate_one(y0[j], pj, fast, act, road, wheelbase, start, xb, cv, cs,
-                                  t_end, dt, tol, 0, ht, ht, ht, hy, sec_t[j], sec_v[j],
+                                  t_end, dt, tol, no_history, ht, ht, ht, hy, sec_t[j], sec_v[j],
                                   sec_y[j], final[j])  # fmt: skip
         status[j] = st
         n_sec[j] = ns

@@ -1,0 +1,261 @@
+#!/usr/bin/env python3
+"""Mutation testing with the team's own list of plausible bugs.
+
+Each mutant is one textual change to one file of ``src/ridechaos`` (a wrong sign, a forgotten
+factor, a swapped pair, a comparison off by one), the kind of bug that compiles, runs and gives
+plausible numbers. For each, the repository is copied, the change applied, and the test suite
+run against the copy; a mutant is *killed* when a test fails, *survived* when the suite passes.
+Every mutant must be killed; ``docs/testing.md`` lists them and the test that kills each.
+
+    python tools/mutation.py                 # every mutant, the default test selection
+    python tools/mutation.py --list          # the list, nothing run
+    python tools/mutation.py --only M03 M17  # some of them
+    python tools/mutation.py --full          # the whole default suite for each (slow)
+
+Numba caches compiled kernels by source file, but does not notice an edit to a function
+inlined from another module. So a mutant of a file with Numba kernels runs with an empty cache;
+mutants of pure-Python files share one cache, warmed by the unmutated copy (the copy keeps the
+files' modification times, so the cache is valid for every file the mutant leaves alone).
+Exit status: 0 when every mutant is killed, 1 when one survived, 2 on a bad list or option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PKG = "src/ridechaos"
+
+# The default selection: the tests that guard physics and conclusions, fastest first; -x stops
+# at the first failure, so a killed mutant costs little.
+DEFAULT_TESTS = [
+    "tests/test_physics.py", "tests/test_classifier.py", "tests/test_model.py",
+    "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
+    "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_cli.py",
+    "tests/test_cli_analysis.py",
+]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Mutant:
+    id: str
+    area: str
+    path: str  # relative to src/ridechaos
+    old: str
+    new: str
+    bug: str
+
+
+MUTANTS = [
+    # -- model: the equations ------------------------------------------------------------------
+    Mutant("M01", "model", "model/_equations.py", "uni = p[L.UNILATERAL, j] > 0.0",
+           "uni = False", "tyres pull as well as push (no lift-off)"),
+    Mutant("M02", "model", "model/_equations.py",
+           "c_f = p[L.C_F2U, j] if dd_f > 0.0 else p[L.C_F2D, j]",
+           "c_f = p[L.C_F2D, j] if dd_f > 0.0 else p[L.C_F2U, j]",
+           "front damper's rebound and compression rates swapped"),
+    Mutant("M03", "model", "model/_equations.py",
+           "c_r = p[L.C_R2U, j] if dd_r > 0.0 else p[L.C_R2D, j]",
+           "c_r = p[L.C_F2U, j] if dd_r > 0.0 else p[L.C_R2D, j]",
+           "rear damper takes the front's rebound rate (equal by default)"),
+    Mutant("M04", "model", "model/_equations.py", "d_r = y0 + l_r * sth - y6",
+           "d_r = y0 - l_r * sth - y6", "pitch moves the rear suspension point the wrong way"),
+    Mutant("M05", "model", "model/_equations.py", "a_th = cth * (l_f * f_f - l_r * f_r)",
+           "a_th = (l_f * f_f - l_r * f_r)", "pitch equation without the cos(theta) lever arm"),
+    Mutant("M06", "model", "model/_equations.py",
+           "pt_f = p[L.K_F1, j] * _spow(tc_f, p[L.N_F1, j], fast, 1) - p[L.C_F1, j] * ed_f",
+           "pt_f = p[L.K_F1, j] * _spow(tc_f, p[L.N_F1, j], fast, 1) + p[L.C_F1, j] * ed_f",
+           "front tyre damping with the wrong sign"),
+    Mutant("M07", "model", "model/_equations.py", "f_f -= (p[g0, j] * y0",
+           "f_f += (p[g0, j] * y0", "front active force with the wrong sign"),
+    Mutant("M08", "model", "model/_equations.py", "return math.copysign(ax**n, x)",
+           "return ax**n", "general power law loses the sign of the deflection"),
+    Mutant("M09", "model", "model/_equations.py", "a_f = (f_f + pt_f) * p[L.INV_MF, j] - g",
+           "a_f = (f_f + pt_f) * p[L.INV_MF, j]", "no gravity on the front wheel"),
+    Mutant("M10", "model", "model/_equations.py", "THETA_MAX = 0.5", "THETA_MAX = 0.6",
+           "pitch limit beyond the range where the polynomial sin/cos are exact"),
+    Mutant("M11", "model", "model/_params.py", "t_f = ((w_f + self.m_f * self.g) / self.k_f1)",
+           "t_f = ((w_f) / self.k_f1)", "front tyre preload forgets the wheel's own weight"),
+    Mutant("M12", "model", "model/_params.py",
+           "return self.m_b * self.g * self.l_r / wb, self.m_b * self.g * self.l_f / wb",
+           "return self.m_b * self.g * self.l_f / wb, self.m_b * self.g * self.l_r / wb",
+           "static axle loads swapped front / rear"),
+    # -- road ----------------------------------------------------------------------------------
+    Mutant("M13", "road", "road/_humps.py", "kr, z0, slope, s0 = piece(mid - wheelbase)",
+           "kr, z0, slope, s0 = piece(mid + wheelbase)",
+           "constant-speed table: rear axle leads the front (the paper's t + dt)"),
+    Mutant("M14", "road", "road/_humps.py", "            lo = self.start + j * ds",
+           "            lo = j * ds", "constant-speed table ignores the start position"),
+    Mutant("M15", "road", "integrate/_strobe.py", "    if nh >= 0 and m >= nh:",
+           "    if nh >= 0 and m > nh:", "constant-speed kernel: one hump too many"),
+    Mutant("M16", "road", "road/_humps.py", "        return h, -h / a, base + s1 - a",
+           "        return h, -h / a, base + s1", "falling ramp starts at the wrong place"),
+    # -- integrate -----------------------------------------------------------------------------
+    Mutant("M17", "integrate", "model/_equations.py",
+           "y1 + h6 * (a1 + 2.0 * (a2 + a3) + a4),",
+           "y1 + h6 * (a1 + 2.0 * a2 + a3 + a4) * 1.0,", "RK4 weights wrong in one component"),
+    Mutant("M18", "integrate", "integrate/_path.py", "            cr += wheelbase",
+           "            cr += 0.0", "variable-speed path splits rear steps at the wrong place"),
+    # -- analysis ------------------------------------------------------------------------------
+    Mutant("M19", "analysis", "analysis/_bifurcation.py",
+           'period_s = road.period / ds["speed"].values', 'period_s = 1.0 / ds["speed"].values',
+           "Lyapunov time base T = 1/v instead of L_p/v"),
+    Mutant("M20", "analysis", "analysis/_classify.py", "    if lle > band:",
+           "    if lle > band and period == 0:", "a periodic-looking section overrides chaos"),
+    Mutant("M21", "analysis", "analysis/_classify.py",
+           "band = max(th.z * (stderr if np.isfinite(stderr) else np.inf), floor)",
+           "band = min(th.z * (stderr if np.isfinite(stderr) else np.inf), floor)",
+           "exponent band takes the smaller of uncertainty and floor"),
+    Mutant("M22", "analysis", "analysis/_classify.py", "    converged = drift < th.tol",
+           "    converged = True", "section drift ignored: a ringing transient passes as periodic"),
+    Mutant("M23", "analysis", "analysis/_classify.py", "    running = np.cumsum(ls, axis=1) / elapsed",
+           "    running = np.cumsum(ls, axis=1) / elapsed[:, -1:]",
+           "running exponent divided by the whole record's time"),
+    # -- comfort -------------------------------------------------------------------------------
+    Mutant("M24", "comfort", "comfort/_ride.py", 'windows.sort(key=lambda w: w["a_v_mean"])',
+           'windows.sort(key=lambda w: -w["a_v_mean"])', "advice windows ranked worst first"),
+    Mutant("M25", "comfort", "comfort/_ride.py", "lift = np.mean(load <= 0.0, axis=0)",
+           "lift = np.mean(load < 0.0, axis=0)", "lift-off counted only where the load is negative"),
+    Mutant("M26", "comfort", "comfort/_iso2631.py", "return float((np.sum(aw**4) / fs) ** 0.25)",
+           "return float((np.sum(aw**2) / fs) ** 0.5)", "VDV computed as an r.m.s. dose"),
+    # -- cli -----------------------------------------------------------------------------------
+    Mutant("M27", "cli", "cli/_main.py", "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 2",
+           "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 1",
+           "bad values exit 1 instead of 2"),
+    Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
+           "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
+]  # fmt: skip
+
+
+def _ignore(_dir, names):
+    skip = {"__pycache__", ".git", ".ci-venv", "ridechaos-out", ".pytest_cache", ".hypothesis",
+            "build", "dist", ".nbcache"}  # fmt: skip
+    return [n for n in names if n in skip or n.endswith(".egg-info")]
+
+
+def _copy_repo(dest: Path) -> None:
+    if dest.exists():
+        shutil.rmtree(dest)
+    shutil.copytree(ROOT, dest, ignore=_ignore, copy_function=shutil.copy2)
+
+
+def _apply(work: Path, m: Mutant) -> None:
+    f = work / PKG / m.path
+    text = f.read_text()
+    n = text.count(m.old)
+    if n != 1:
+        raise SystemExit(f"mutation.py: mutant {m.id} does not apply: its text occurs {n} times "
+                         f"in {PKG}/{m.path} (update the list)")  # fmt: skip
+    f.write_text(text.replace(m.old, m.new))
+
+
+def _has_kernels(work: Path, m: Mutant) -> bool:
+    return "nb.njit" in (work / PKG / m.path).read_text()
+
+
+def _run(work: Path, tests: list[str], cache: Path, extra: list[str]) -> tuple[int, str]:
+    env = dict(os.environ, PYTHONPATH=str(work / "src"), NUMBA_CACHE_DIR=str(cache),
+               PYTHONDONTWRITEBYTECODE="1")  # fmt: skip
+    cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *extra, *tests]
+    r = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
+    return r.returncode, r.stdout + r.stderr
+
+
+def _check_import(work: Path, cache: Path) -> None:
+    env = dict(os.environ, PYTHONPATH=str(work / "src"), NUMBA_CACHE_DIR=str(cache))
+    out = subprocess.run([sys.executable, "-c", "import ridechaos; print(ridechaos.__file__)"],
+                         cwd=work, env=env, capture_output=True, text=True)  # fmt: skip
+    if not out.stdout.strip().startswith(str(work)):
+        raise SystemExit("mutation.py: the copy's ridechaos is not the one imported "
+                         f"({out.stdout.strip() or out.stderr.strip()})")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--list", action="store_true", help="print the mutants and exit")
+    ap.add_argument("--check", action="store_true",
+                    help="check that every mutant still applies to the source, run nothing")
+    ap.add_argument("--only", nargs="+", metavar="ID", help="run only these mutants")
+    ap.add_argument("--full", action="store_true", help="run the whole default suite per mutant")
+    ap.add_argument("--tests", nargs="+", help="test paths to run instead of the default selection")
+    ap.add_argument("--workdir", type=Path, help="where the copies go (default: a temp folder)")
+    args = ap.parse_args(argv)
+    ids = [m.id for m in MUTANTS]
+    assert len(set(ids)) == len(ids), "duplicate mutant ids"
+    chosen = MUTANTS
+    if args.only:
+        unknown = sorted(set(args.only) - set(ids))
+        if unknown:
+            print(f"mutation.py: unknown mutant(s) {', '.join(unknown)}; known: {ids[0]}..{ids[-1]}",
+                  file=sys.stderr)  # fmt: skip
+            return 2
+        chosen = [m for m in MUTANTS if m.id in args.only]
+    if args.check:
+        bad = [f"{m.id} ({PKG}/{m.path}: found {(ROOT / PKG / m.path).read_text().count(m.old)}x)"
+               for m in chosen if (ROOT / PKG / m.path).read_text().count(m.old) != 1]
+        if bad:
+            print("mutation.py: these mutants no longer apply: " + ", ".join(bad), file=sys.stderr)
+            return 2
+        print(f"all {len(chosen)} mutants apply")
+        return 0
+    if args.list:
+        for m in chosen:
+            print(f"{m.id}  {m.area:9s}  {m.path:26s}  {m.bug}")
+        return 0
+    tests = ["tests"] if args.full else (args.tests or DEFAULT_TESTS)
+    base = args.workdir or Path(tempfile.mkdtemp(prefix="ridechaos-mutation-"))
+    base.mkdir(parents=True, exist_ok=True)
+    work, shared = base / "work", base / "cache-shared"
+    # the unmutated copy must pass, or every mutant would look killed
+    _copy_repo(work)
+    _check_import(work, shared)
+    t0 = time.perf_counter()
+    rc, out = _run(work, tests, shared, [])
+    if rc != 0:
+        print(out[-3000:])
+        print("mutation.py: the unmutated copy fails its tests; fix that first", file=sys.stderr)
+        return 2
+    print(f"baseline: tests pass on the unmutated copy ({time.perf_counter() - t0:.0f} s)")
+    survived = []
+    for m in chosen:
+        _copy_repo(work)
+        _apply(work, m)
+        cache = shared
+        if _has_kernels(work, m):
+            cache = base / f"cache-{m.id}"
+            shutil.rmtree(cache, ignore_errors=True)
+        t0 = time.perf_counter()
+        rc, out = _run(work, tests, cache, [])
+        dt = time.perf_counter() - t0
+        if cache is not shared:
+            shutil.rmtree(cache, ignore_errors=True)
+        failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", out, flags=re.M)
+        if rc == 0:
+            verdict = "SURVIVED"
+            survived.append(m.id)
+        elif rc == 5:
+            verdict = "NO TESTS"
+            survived.append(m.id)
+        else:
+            verdict = "killed"
+        by = failed[0] if failed else ""
+        print(f"{m.id}  {verdict:8s}  {dt:5.0f} s  {m.bug}" + (f"\n      by {by}" if by else ""),
+              flush=True)  # fmt: skip
+    print(f"\n{len(chosen) - len(survived)} of {len(chosen)} killed"
+          + (f"; survived: {', '.join(survived)}" if survived else ""))  # fmt: skip
+    if not args.workdir:
+        shutil.rmtree(base, ignore_errors=True)
+    return 1 if survived else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
