@@ -336,7 +336,7 @@ def test_divergence_by_each_limit(index, value, expect):
 @settings(max_examples=12, deadline=None)
 @given(h=st.floats(0.002, 0.03), s1=st.floats(0.3, 1.0), s2=st.floats(0.1, 1.5),
        ramp=st.floats(0.05, 0.5), law=st.sampled_from(rc.FORCE_LAWS),
-       n=st.sampled_from([64, 96, 128]), kmh=st.floats(20.0, 90.0),
+       n=st.sampled_from([256, 384, 512]), kmh=st.floats(20.0, 90.0),
        n_humps=st.sampled_from([None, 3, 40]), start=st.floats(-1.0, 1.0))  # fmt: skip
 def test_strobe_sections_equal_history_sections(h, s1, s2, ramp, law, n, kmh, n_humps, start):
     """The constant-speed kernel (a road table of one period) and the history kernel (the road
@@ -354,7 +354,8 @@ def test_strobe_sections_equal_history_sections(h, s1, s2, ramp, law, n, kmh, n_
     np.testing.assert_allclose(hist["time"].values[idx], times, rtol=0, atol=1e-9)
     got = hist["state"].values[idx]
     scale = np.max(np.abs(got), axis=0) + 1e-9
-    # the same step grid, but split at the corners by different code (a table of one period,
-    # root finding along the road): they agree to far below the RK4 error (1e-2..1e-5 here)
+    # the same step length, split at the corners by different code (a table of one period;
+    # root finding along the road, which restarts the grid at a corner): two 4th-order
+    # schemes, whose difference shrinks like N**-4 (measured 1e-6 at N = 64, 4e-9 at 256)
     err = np.max(np.abs(got - sec["section"].values[0]), axis=0)
-    np.testing.assert_array_less(err, 1e-4 * scale + 1e-12)
+    np.testing.assert_array_less(err, 1e-5 * scale + 1e-12)
