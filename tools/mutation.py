@@ -142,10 +142,10 @@ def _ignore(_dir, names):
     return [n for n in names if n in skip or n.endswith(".egg-info")]
 
 
-def _copy_repo(dest: Path) -> None:
+def _copy_repo(dest: Path, source: Path = ROOT) -> None:
     if dest.exists():
         shutil.rmtree(dest)
-    shutil.copytree(ROOT, dest, ignore=_ignore, copy_function=shutil.copy2)
+    shutil.copytree(source, dest, ignore=_ignore, copy_function=shutil.copy2)
 
 
 def _apply(work: Path, m: Mutant) -> None:
@@ -214,9 +214,11 @@ def main(argv=None) -> int:
     tests = ["tests"] if args.full else (args.tests or DEFAULT_TESTS)
     base = args.workdir or Path(tempfile.mkdtemp(prefix="ridechaos-mutation-"))
     base.mkdir(parents=True, exist_ok=True)
-    work, shared = base / "work", base / "cache-shared"
+    work, shared, pristine = base / "work", base / "cache-shared", base / "pristine"
+    # one snapshot of the tree at the start: edits made while the run goes on do not leak in
+    _copy_repo(pristine)
     # the unmutated copy must pass, or every mutant would look killed
-    _copy_repo(work)
+    _copy_repo(work, pristine)
     _check_import(work, shared)
     t0 = time.perf_counter()
     rc, out = _run(work, tests, shared, [])
@@ -227,7 +229,7 @@ def main(argv=None) -> int:
     print(f"baseline: tests pass on the unmutated copy ({time.perf_counter() - t0:.0f} s)")
     survived = []
     for m in chosen:
-        _copy_repo(work)
+        _copy_repo(work, pristine)
         _apply(work, m)
         cache = shared
         if _has_kernels(work, m):
