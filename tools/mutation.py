@@ -97,7 +97,7 @@ MUTANTS = [
            "            lo = j * ds", "constant-speed table ignores the start position"),
     Mutant("M15", "road", "integrate/_strobe.py", "    if nh >= 0 and m >= nh:",
            "    if nh >= 0 and m > nh:", "constant-speed kernel: one hump too many"),
-    Mutant("M16", "road", "road/_humps.py", "        return h, -h / a, base + s1 - a",
+    Mutant("M16", "road", "road/_pieces.py", "        return h, -h / a, base + s1 - a",
            "        return h, -h / a, base + s1", "falling ramp starts at the wrong place"),
     # -- integrate -----------------------------------------------------------------------------
     Mutant("M17", "integrate", "model/_equations.py",
@@ -128,7 +128,8 @@ MUTANTS = [
     Mutant("M26", "comfort", "comfort/_iso2631.py", "return float((np.sum(aw**4) / fs) ** 0.25)",
            "return float((np.sum(aw**2) / fs) ** 0.5)", "VDV computed as an r.m.s. dose"),
     # -- cli -----------------------------------------------------------------------------------
-    Mutant("M27", "cli", "cli/_main.py", "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 2",
+    Mutant("M27", "cli", "cli/_main.py",
+           "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 2",
            "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 1",
            "bad values exit 1 instead of 2"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",

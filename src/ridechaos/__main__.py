@@ -1,4 +1,4 @@
-"""``python -m ridechaos`` runs the command line."""
+"""``python -m ridechaos``: the command line."""
 
 import sys
 

@@ -1,31 +1,21 @@
 """Analysis: Lyapunov exponents on any system, and the half car's sections, bifurcation sweeps,
-spectra, motion classes and regions."""
+spectra, motion classes and regions. Names load on first use."""
 
-from ridechaos.analysis._bifurcation import MODES, classify_sweep, constant_sweep, pass_sweep
-from ridechaos.analysis._classify import (
-    CLASSES,
-    Thresholds,
-    classify_one,
-    closed_curve,
-    default_floor,
-    lle_estimate,
-    return_period,
-    scaled_displacements,
-    section_drift,
-    section_scales,
-)
-from ridechaos.analysis._lyapunov import halfcar_spectrum, largest_lyapunov, lyapunov_spectrum
-from ridechaos.analysis._maps import MAP_PARAMETERS, chaos_map
-from ridechaos.analysis._regions import merge_classes, regions
-from ridechaos.analysis._spectrum import harmonics, power_spectrum, zero_one_test
-from ridechaos.analysis._systems import MapSystem, ODESystem, map, ode, rk4_flow, stroboscopic
+from ridechaos._lazy import lazy
+from ridechaos.analysis._names import MAP_PARAMETERS, MODES
 
-__all__ = [
-    "ode", "map", "stroboscopic", "ODESystem", "MapSystem", "rk4_flow",
-    "lyapunov_spectrum", "largest_lyapunov", "halfcar_spectrum",
-    "Thresholds", "CLASSES", "classify_one", "classify_sweep", "closed_curve", "default_floor",
-    "lle_estimate", "return_period", "scaled_displacements", "section_drift", "section_scales",
-    "regions", "merge_classes",
-    "power_spectrum", "zero_one_test", "harmonics",
-    "MODES", "constant_sweep", "pass_sweep", "MAP_PARAMETERS", "chaos_map",
-]  # fmt: skip
+_B, _C, _L = "ridechaos.analysis._bifurcation", "ridechaos.analysis._classify", "ridechaos.analysis._lyapunov"
+_R, _S, _Y = "ridechaos.analysis._regions", "ridechaos.analysis._spectrum", "ridechaos.analysis._systems"
+__getattr__, __dir__, _names = lazy(__name__, {
+    "ode": _Y, "map": _Y, "stroboscopic": _Y, "ODESystem": _Y, "MapSystem": _Y, "rk4_flow": _Y,
+    "lyapunov_spectrum": _L, "largest_lyapunov": _L, "halfcar_spectrum": _L,
+    "Thresholds": _C, "CLASSES": _C, "classify_one": _C, "closed_curve": _C,
+    "default_floor": _C, "lle_estimate": _C, "return_period": _C, "scaled_displacements": _C,
+    "section_drift": _C, "section_scales": _C,
+    "classify_sweep": _B, "constant_sweep": _B, "pass_sweep": _B,
+    "regions": _R, "merge_classes": _R,
+    "power_spectrum": _S, "zero_one_test": _S, "harmonics": _S,
+    "chaos_map": "ridechaos.analysis._maps",
+})  # fmt: skip
+
+__all__ = ["MODES", "MAP_PARAMETERS", *_names]

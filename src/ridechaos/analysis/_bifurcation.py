@@ -18,12 +18,11 @@ from ridechaos.analysis._classify import (
     section_drift,
     section_scales,
 )
+from ridechaos.analysis._names import MODES  # noqa: F401  (re-exported)
 from ridechaos.integrate import Numerics, simulate_pass, strobe_sweep
 from ridechaos.model import Vehicle
 from ridechaos.road import HumpField
 from ridechaos.speed import PaperPass
-
-MODES = ("independent", "up", "down", "accelerate", "decelerate")
 
 
 def classify_sweep(ds: xr.Dataset, vehicle: Vehicle, road: HumpField,

@@ -7,18 +7,10 @@ import xarray as xr
 
 from ridechaos.analysis._bifurcation import constant_sweep
 from ridechaos.analysis._classify import Thresholds
+from ridechaos.analysis._names import MAP_PARAMETERS  # noqa: F401  (re-exported)
 from ridechaos.integrate import Numerics
 from ridechaos.model import Vehicle
 from ridechaos.road import HumpField
-
-# map parameter -> (object it belongs to, field, unit)
-MAP_PARAMETERS = {
-    "hump-height": ("road", "h", "m"), "hump-length": ("road", "S1", "m"),
-    "gap": ("road", "S2", "m"), "ramp": ("road", "a", "m"),
-    "c-f2u": ("vehicle", "c_f2u", "N s/m"), "c-f2d": ("vehicle", "c_f2d", "N s/m"),
-    "k-f2": ("vehicle", "k_f2", "N/m^n"), "k-f1": ("vehicle", "k_f1", "N/m^n"),
-    "m-b": ("vehicle", "m_b", "kg"),
-}  # fmt: skip
 
 
 def chaos_map(speeds, parameter: str, values, vehicle: Vehicle = Vehicle(),

@@ -8,12 +8,11 @@ from pathlib import Path
 import click
 import numpy as np
 
-from ridechaos.analysis import MAP_PARAMETERS, chaos_map, constant_sweep
-from ridechaos.comfort import AdviceLimits, advise_speeds, ride_measures
-from ridechaos.io import save_dataset
+from ridechaos.analysis._names import MAP_PARAMETERS
+from ridechaos.io._files import check_writable, write_text
 from ridechaos.units import kmh_to_ms
 
-from ._common import Progress, kmh_grid
+from ._common import Progress, exact_kmh, kmh_grid
 from ._options import with_model
 
 
@@ -52,10 +51,18 @@ def advise(vehicle, road, numerics, v_from, v_to, step, max_total, max_travel, m
     """Speed advice over a hump field: speed windows ranked by comfort, with each speed's motion
     class, ISO 2631-1 comfort, tyre load, lift-off and suspension travel, and why a speed is
     advised against."""
+    from ridechaos.analysis import constant_sweep
+    from ridechaos.comfort import AdviceLimits, advise_speeds, ride_measures
+    from ridechaos.integrate import check_sweep_work
+
     limits = AdviceLimits(max_total, max_travel, max_lift_off, seat_offset)
+    if not no_files:
+        check_writable(out)
     speeds = kmh_grid(v_from, v_to, step)
+    check_sweep_work(kmh_to_ms(speeds), road, numerics)
     bar = Progress("classifying", len(speeds), not quiet)
-    ds = constant_sweep(kmh_to_ms(speeds), vehicle, road, numerics, progress=bar)
+    ds = exact_kmh(constant_sweep(kmh_to_ms(speeds), vehicle, road, numerics, progress=bar),
+                   speeds)  # fmt: skip
     bar.close()
     bar = Progress("comfort", len(speeds), not quiet)
     measures = []
@@ -71,8 +78,7 @@ def advise(vehicle, road, numerics, v_from, v_to, step, max_total, max_travel, m
         from ridechaos.plot import plot_advice, save_figure
 
         folder = Path(out)
-        folder.mkdir(parents=True, exist_ok=True)
-        (folder / "advice.json").write_text(json.dumps(result, indent=1))
+        write_text(folder / "advice.json", json.dumps(result, indent=1))
         figs = save_figure(plot_advice(advice), folder / "advice", formats=("png", "svg"))
         result["files"] = [str(folder / "advice.json")] + [str(p) for p in figs]
     if as_json:
@@ -117,12 +123,22 @@ def _values(text: str) -> np.ndarray:
 def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v_to, step, out,
                       quiet):  # fmt: skip
     """Chaos map: the largest Lyapunov exponent and the motion class over speed x a parameter."""
+    from ridechaos.analysis import chaos_map
+    from ridechaos.io import save_dataset
     from ridechaos.plot import plot_chaos_map, save_figure
 
     values = _values(values_text)
     speeds = kmh_grid(v_from, v_to, step)
+    check_writable(out)
+    from ridechaos.integrate import check_sweep_work
+
+    for _ in values:  # one sweep per value; the road's period may change with it
+        check_sweep_work(kmh_to_ms(speeds), road, numerics, what=f"this map of {len(values)} x "
+                         f"{len(speeds)} points")  # fmt: skip
     bar = Progress(f"map over {parameter}", len(values), not quiet)
     ds = chaos_map(kmh_to_ms(speeds), parameter, values, vehicle, road, numerics, progress=bar)
+    if "speed_kmh" in ds.coords:
+        ds = exact_kmh(ds, speeds)
     bar.close()
     folder = Path(out)
     paths = [save_dataset(ds, folder / "map.nc")]

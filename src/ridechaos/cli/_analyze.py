@@ -7,7 +7,8 @@ from pathlib import Path
 
 import click
 
-from ridechaos.reproduce._speed import FOUR, analyze_speed, write_four_panels
+from ridechaos.io._files import check_writable
+from ridechaos.model._layout import DISPLACEMENT_NAMES as FOUR
 
 from ._options import with_model
 
@@ -27,6 +28,10 @@ def analyze(vehicle, road, numerics, speed, variables, figure_label, out, no_fil
     four-panel figures (phase portrait, Poincaré map, time history, power spectrum)."""
     if not speed > 0:
         raise click.BadParameter(f"must be a speed > 0 km/h, got {speed}", param_hint="--speed")
+    from ridechaos.reproduce._speed import analyze_speed, write_four_panels
+
+    if not no_files:
+        check_writable(out)
     result = analyze_speed(vehicle, road, numerics, speed)
     if not no_files:
         result["files"] = [str(p) for p in write_four_panels(

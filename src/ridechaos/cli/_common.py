@@ -5,17 +5,20 @@ from __future__ import annotations
 import csv
 import json
 import math
+import sys
 from pathlib import Path
 
 import click
 import numpy as np
+
+from ridechaos.io._files import atomic_path, write_text
 
 
 class Progress:
     """A click progress bar on stderr driven by ``callback(n_done, n_total)``."""
 
     def __init__(self, label: str, total: int, enabled: bool = True):
-        self.bar = click.progressbar(length=total, label=label, file=click.get_text_stream("stderr"),
+        self.bar = click.progressbar(length=total, label=label, file=sys.stderr,
                                      show_pos=True, show_eta=True) if enabled else None  # fmt: skip
         self.done = 0
         if self.bar is not None:
@@ -33,16 +36,14 @@ class Progress:
 
 def write_regions(rows: list[dict], folder: Path, stem: str = "regions") -> list[Path]:
     """The region table as CSV and JSON; returns the paths."""
-    folder.mkdir(parents=True, exist_ok=True)
     cols = ["transient_s", "class", "from_kmh", "to_kmh", "n_speeds", "boundary_kmh"]
     csv_path = folder / f"{stem}.csv"
-    with open(csv_path, "w", newline="") as fh:
+    with atomic_path(csv_path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
         w.writeheader()
         for r in rows:
             w.writerow(r)
-    json_path = folder / f"{stem}.json"
-    json_path.write_text(json.dumps(rows, indent=1))
+    json_path = write_text(folder / f"{stem}.json", json.dumps(rows, indent=1))
     return [csv_path, json_path]
 
 
@@ -54,4 +55,30 @@ def kmh_grid(lo: float, hi: float, step: float) -> np.ndarray:
     if hi < lo:
         raise click.BadParameter(f"--to ({hi}) must not be below --from ({lo})", param_hint="--to")
     n = int(math.floor((hi - lo) / step + 1e-9)) + 1
-    return lo + step * np.arange(n)
+    # each grid value is the decimal number a person would write (30.01, not 30.010000000000002):
+    # rounded to the decimals of --from and --step, so it round-trips through JSON and CSV
+    decimals = max(_decimals(lo), _decimals(step))
+    return np.round(lo + step * np.arange(n), decimals)
+
+
+def exact_kmh(ds, speeds_kmh):
+    """``ds`` with its ``speed_kmh`` coordinate set to the grid's own decimal values (the
+    conversion m/s -> km/h would give 30.000000000000004 for 30)."""
+    values = np.asarray(speeds_kmh, dtype=float)
+    if ds.sizes["speed"] != values.size:
+        return ds
+    order = np.argsort(np.argsort(ds["speed"].values))  # sweeps up/down reorder the speeds
+    grid = np.sort(values)[order]
+    if not np.allclose(grid, ds["speed_kmh"].values, rtol=1e-12, atol=0):
+        return ds
+    return ds.assign_coords(speed_kmh=("speed", grid, ds["speed_kmh"].attrs))
+
+
+def _decimals(x: float) -> int:
+    """Decimal places of the shortest repr of ``x`` (at most 12)."""
+    text = repr(float(x))
+    if "e" in text:
+        mant, exp = text.split("e")
+        places = len(mant.split(".")[1]) if "." in mant else 0
+        return min(12, max(0, places - int(exp)))
+    return min(12, len(text.split(".")[1].rstrip("0"))) if "." in text else 0

@@ -89,13 +89,16 @@ def defaults_toml() -> str:
 
 def _command_sections() -> list[str]:
     """Each command's own options, as commented-out ``[<command>]`` tables."""
-    from ridechaos.cli._main import cli
+    import importlib
+
     from ridechaos.cli._options import _SECTIONS
+    from ridechaos.cli._registry import COMMANDS
 
     model = {n for sec in _SECTIONS.values() for n in sec.values()} | {"config_file", "help"}
     lines = ["", "# Each command's own options may sit in a table named after it; for example:"]
-    for name in sorted(cli.commands):
-        cmd = cli.commands[name]
+    for name in sorted(COMMANDS):
+        module, attr, _ = COMMANDS[name]
+        cmd = getattr(importlib.import_module(module), attr)
         params = [p for p in cmd.params if isinstance(p, click.Option) and p.name not in model]
         if not params or name == "config":
             continue

@@ -5,37 +5,43 @@ Bad input exits with code 2 and one line on stderr, never a traceback.
 
 from __future__ import annotations
 
+import importlib
 import sys
 
 import click
 
 from ridechaos._version import __version__
-from ridechaos.cli._advise import advise, chaos_map_command
-from ridechaos.cli._analyze import analyze
-from ridechaos.cli._info import config, info
-from ridechaos.cli._reproduce import reproduce
-from ridechaos.cli._simulate import simulate
-from ridechaos.cli._sweep import sweep
+from ridechaos.cli._registry import COMMANDS
 
 
 class InputError(click.ClickException):
     exit_code = 2
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+class LazyGroup(click.Group):
+    """A group that imports a command's module only when that command runs or shows its help;
+    the group's own help lists the commands from the registry's one-line helps."""
+
+    def list_commands(self, ctx):
+        return list(COMMANDS)
+
+    def get_command(self, ctx, name):
+        if name not in COMMANDS:
+            return None
+        module, attr, _ = COMMANDS[name]
+        return getattr(importlib.import_module(module), attr)
+
+    def format_commands(self, ctx, formatter):
+        rows = [(name, short) for name, (_, _, short) in COMMANDS.items()]
+        with formatter.section("Commands"):
+            formatter.write_dl(rows)
+
+
+@click.group(cls=LazyGroup,
+             context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
 @click.version_option(__version__, prog_name="ridechaos")
 def cli():
     """Nonlinear dynamics of a half car crossing consecutive speed-control humps."""
-
-
-cli.add_command(simulate)
-cli.add_command(sweep)
-cli.add_command(analyze)
-cli.add_command(reproduce)
-cli.add_command(advise)
-cli.add_command(chaos_map_command)
-cli.add_command(info)
-cli.add_command(config)
 
 
 def main(argv=None) -> int:
@@ -55,11 +61,14 @@ def main(argv=None) -> int:
         text = exc.format_message() if isinstance(exc, click.ClickException) else str(exc)
         click.echo(f"ridechaos: error: {text}", err=True)
         return 2
-    except click.exceptions.Abort:
+    except click.exceptions.Abort as exc:
+        if isinstance(exc.__cause__, KeyboardInterrupt):  # click turns Ctrl-C into Abort
+            click.echo("ridechaos: interrupted; every file written is complete", err=True)
+            return 130
         click.echo("ridechaos: aborted", err=True)
         return 1
     except KeyboardInterrupt:
-        click.echo("ridechaos: interrupted", err=True)
+        click.echo("ridechaos: interrupted; every file written is complete", err=True)
         return 130
     return rv if isinstance(rv, int) else 0
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from ridechaos.reproduce import StudySettings, run_study, write_report
+from ridechaos.io._files import check_writable
 
 from ._common import Progress
 from ._options import with_model
@@ -24,7 +24,9 @@ def reproduce(vehicle, road, numerics, out, quick, quiet):
     """Run the paper's study (constant speed, deceleration, acceleration) and write a report
     with the verdict on each of its claims: DIR/report.html, DIR/report.md, DIR/manifest.json,
     figures (PNG, SVG), datasets (NetCDF) and tables (CSV, JSON)."""
-    folder = Path(out)
+    from ridechaos.reproduce import StudySettings, run_study, write_report
+
+    folder = check_writable(Path(out))
     settings = StudySettings.make(quick)
 
     def progress(label, total):

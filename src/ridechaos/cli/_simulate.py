@@ -10,10 +10,8 @@ from pathlib import Path
 import click
 import numpy as np
 
-from ridechaos.integrate import simulate_history, simulate_pass, strobe_sweep
-from ridechaos.io import jsonable, save_dataset, section_json
+from ridechaos.io._files import check_writable
 from ridechaos.model import STATE_NAMES
-from ridechaos.speed import LinearRamp, PaperPass, SpeedTable
 from ridechaos.units import kmh_to_ms
 
 from ._options import with_model
@@ -21,8 +19,10 @@ from ._options import with_model
 PROFILES = ("constant", "accelerate", "decelerate", "ramp", "table")
 
 
-def _read_table(path: str) -> SpeedTable:
+def _read_table(path: str):
     """A CSV of ``t,v`` rows: time in s and speed in km/h (a header line is allowed)."""
+    from ridechaos.speed import SpeedTable
+
     rows = []
     with open(path, newline="") as fh:
         for row in csv.reader(fh):
@@ -40,6 +40,8 @@ def _read_table(path: str) -> SpeedTable:
 
 
 def _profile(kind, k, lead_in, ramp_from, ramp_to, ramp_duration, table):
+    from ridechaos.speed import LinearRamp, PaperPass
+
     if kind in ("accelerate", "decelerate"):
         return PaperPass(direction=kind, k=k, lead_in=lead_in)
     if kind == "ramp":
@@ -80,10 +82,15 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
     At constant speed the section is y(nT), T = (S1 + S2)/v, for n = ceil(transient/T), ...;
     for a profile it is the state each time the front axle reaches a hump start.
     """
+    from ridechaos.integrate import simulate_history, simulate_pass, strobe_sweep
+    from ridechaos.io import jsonable, save_dataset, section_json
+
     if decimate is not None and decimate < 1:
         raise click.BadParameter("must be >= 1", param_hint="--decimate")
     if decimate is None:
         decimate = max(1, numerics.steps_per_period // 32)
+    if not no_files:
+        check_writable(out)
     result = {"profile": profile, "force_law": vehicle.force_law}
     if profile == "constant":
         if speed is None:

@@ -8,12 +8,10 @@ from pathlib import Path
 import click
 import numpy as np
 
-from ridechaos.analysis import MODES, constant_sweep, merge_classes, pass_sweep, regions
-from ridechaos.distributed import chunked_sweep, make_client
-from ridechaos.io import check_writable, save_dataset
+from ridechaos.analysis._names import MODES
 from ridechaos.units import kmh_to_ms
 
-from ._common import Progress, kmh_grid, write_regions
+from ._common import Progress, exact_kmh, kmh_grid, write_regions
 from ._options import with_model
 
 
@@ -21,19 +19,26 @@ def run_sweep(vehicle, road, numerics, speeds_kmh, mode, progress=True, label="s
               store=None, chunk=512, resume=False, client=None):  # fmt: skip
     """A classified constant-speed sweep with a progress bar (mode independent/up/down);
     chunked into ``store`` (resumable, optionally on a Dask ``client``) when a store is given."""
+    from ridechaos.analysis import constant_sweep
+    from ridechaos.distributed import chunked_sweep
+
     bar = Progress(f"{label} ({mode}, transient {numerics.transient:g} s)", len(speeds_kmh),
                    progress)  # fmt: skip
     try:
         v = kmh_to_ms(np.asarray(speeds_kmh))
         if store is None:
-            return constant_sweep(v, vehicle, road, numerics, mode=mode, progress=bar)
-        return chunked_sweep(v, vehicle, road, numerics, mode, store=store, chunk=chunk,
-                             resume=resume, client=client, progress=bar)  # fmt: skip
+            ds = constant_sweep(v, vehicle, road, numerics, mode=mode, progress=bar)
+        else:
+            ds = chunked_sweep(v, vehicle, road, numerics, mode, store=store, chunk=chunk,
+                               resume=resume, client=client, progress=bar)  # fmt: skip
+        return exact_kmh(ds, speeds_kmh)
     finally:
         bar.close()
 
 
 def region_rows(ds, transient):
+    from ridechaos.analysis import merge_classes, regions
+
     rows = regions(ds["speed_kmh"].values, merge_classes(ds["motion_class"].values))
     return [{"transient_s": transient, **r} for r in rows]
 
@@ -71,6 +76,10 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
 
     Writes DIR/sweep.nc, DIR/bifurcation.{png,svg} and DIR/regions.{csv,json}.
     """
+    from ridechaos.analysis import pass_sweep
+    from ridechaos.distributed import make_client
+    from ridechaos.integrate import check_sweep_work
+    from ridechaos.io import check_writable, save_dataset
     from ridechaos.plot import plot_bifurcation, save_figure
 
     folder = check_writable(Path(out))
@@ -90,6 +99,7 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
         written += write_regions(note, folder)
     else:
         speeds = kmh_grid(v_from, v_to, step)
+        check_sweep_work(kmh_to_ms(speeds), road, numerics)
         client = make_client(scheduler, workers)
         try:
             ds = run_sweep(vehicle, road, numerics, speeds, mode, not quiet,

@@ -22,6 +22,7 @@ import xarray as xr
 from ridechaos.analysis import Thresholds, classify_sweep
 from ridechaos.integrate import Numerics, configuration, strobe_sweep
 from ridechaos.io import load_dataset, save_dataset
+from ridechaos.io._files import write_text
 from ridechaos.model import Vehicle
 from ridechaos.road import HumpField
 
@@ -95,7 +96,7 @@ def chunked_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpFi
     elif store.exists():
         shutil.rmtree(store)
     store.mkdir(parents=True, exist_ok=True)
-    meta_path.write_text(json.dumps(fp, indent=1, sort_keys=True))
+    write_text(meta_path, json.dumps(fp, indent=1, sort_keys=True))
     bounds = [(i, min(i + chunk, v.size)) for i in range(0, v.size, chunk)]
     paths = [store / f"chunk_{k:05d}.nc" for k in range(len(bounds))]
     done = [p.is_file() for p in paths]

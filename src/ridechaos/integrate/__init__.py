@@ -1,26 +1,24 @@
 """Integrators: batched constant-speed RK4 with stroboscopic sections, variable-speed passes,
-time histories, and the DOP853 reference."""
+time histories, and the DOP853 reference.
 
-from ridechaos.integrate._api import (
-    configuration,
-    run_strobe,
-    simulate_history,
-    simulate_pass,
-    strobe_sweep,
-)
+``Numerics`` and ``Status`` are plain dataclasses; the kernels (and Numba) load on first use of
+the other names.
+"""
+
+from ridechaos._lazy import lazy
 from ridechaos.integrate._numerics import Numerics, Status
-from ridechaos.integrate._reference import jacobian, modes, reference_section, reference_solve
 
-__all__ = [
-    "Numerics",
-    "Status",
-    "strobe_sweep",
-    "run_strobe",
-    "simulate_pass",
-    "simulate_history",
-    "reference_section",
-    "reference_solve",
-    "jacobian",
-    "modes",
-    "configuration",
-]
+__getattr__, __dir__, _names = lazy(__name__, {
+    "strobe_sweep": "ridechaos.integrate._api",
+    "run_strobe": "ridechaos.integrate._api",
+    "simulate_pass": "ridechaos.integrate._api",
+    "simulate_history": "ridechaos.integrate._api",
+    "configuration": "ridechaos.integrate._api",
+    "check_sweep_work": "ridechaos.integrate._api",
+    "reference_section": "ridechaos.integrate._reference",
+    "reference_solve": "ridechaos.integrate._reference",
+    "jacobian": "ridechaos.integrate._reference",
+    "modes": "ridechaos.integrate._reference",
+})  # fmt: skip
+
+__all__ = ["Numerics", "Status", *_names]

@@ -72,6 +72,35 @@ def _pack_vehicles(vehicles, m, active):
     return p, fast, act
 
 
+# A run is refused before it starts when it would take more RK4 steps than this (all
+# trajectories together; the paper's full classified sweep is 5e9) or keep more time-history
+# samples than fit in a few GiB: a typo such as a speed of 1e9 km/h must not run for days.
+MAX_STEPS = 1e11
+MAX_SPEED = 1000.0 / 3.6  # m/s: 1000 km/h, beyond any road vehicle
+MAX_HISTORY_SAMPLES = 5e7  # 8 states x 8 bytes each: 3.2 GB
+
+
+def check_work(steps: float, periods: float, steps_per_period: int, what: str) -> None:
+    """Raise ``ValueError`` (one line: how much work, which options reduce it) when ``steps``
+    RK4 steps exceed :data:`MAX_STEPS`."""
+    if not steps <= MAX_STEPS:  # also catches inf and NaN
+        raise ValueError(
+            f"{what} would take {steps:.3g} RK4 steps (the bound is {MAX_STEPS:.0e}): "
+            f"{periods:.3g} excitation periods x {steps_per_period} steps; lower the speed, "
+            "--transient, --periods or --steps-per-period"
+        )
+
+
+def check_sweep_work(speeds, road: HumpField, numerics: Numerics, lyapunov: bool = True,
+                     what: str | None = None) -> None:  # fmt: skip
+    """Refuse (``ValueError``) a constant-speed sweep over ``speeds`` (m/s) whose RK4 steps,
+    all speeds together, exceed :data:`MAX_STEPS`; call it before the first chunk runs."""
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    n_periods = float(np.sum(np.ceil(numerics.transient * v / road.period))) + v.size * numerics.periods
+    check_work(n_periods * numerics.steps_per_period * (2 if lyapunov else 1), n_periods,
+               numerics.steps_per_period, what or f"this sweep of {v.size} speed(s)")  # fmt: skip
+
+
 # Norm for the separation of a shadow trajectory: 1 mm, 1 mrad, 1 cm/s, 10 mrad/s count alike.
 SHADOW_SCALE = np.array([1e-3, 1e-2, 1e-3, 1e-2, 1e-3, 1e-2, 1e-3, 1e-2])
 SHADOW_D0 = 1e-6  # initial separation in that norm: 1 nm in position
@@ -105,8 +134,10 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
     v = np.array(np.atleast_1d(np.asarray(speeds, dtype=float)), order="C", copy=True)
     if v.ndim != 1 or v.size == 0:
         raise ValueError("speeds must be a non-empty 1-D array")
-    if not (np.all(np.isfinite(v)) and np.all(v > 0)):
-        raise ValueError("speeds must be finite and > 0 m/s")
+    if not (np.all(np.isfinite(v)) and np.all(v > 0) and np.all(v <= MAX_SPEED)):
+        bad = v[~(np.isfinite(v) & (v > 0) & (v <= MAX_SPEED))][0]
+        raise ValueError(f"speeds must be > 0 and at most {MAX_SPEED:.1f} m/s (1000 km/h), got "
+                         f"{bad:g} m/s ({ms_to_kmh(bad):g} km/h)")  # fmt: skip
     m = v.size
     p, fast, act = _pack_vehicles(vehicles, m, active)
     wheelbase = p[:, 4] + p[:, 5]
@@ -114,6 +145,7 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
         raise ValueError("all vehicles of one constant-speed batch must share the wheelbase")
     y = _check_y0(y0, m)
     lp = road.period
+    check_sweep_work(v, road, numerics, lyapunov, f"this run of {m} speed(s)")
     n0 = np.array([numerics.first_period(lp / vi) for vi in v], dtype=np.int64)
     tab = road.strobe_table(numerics.steps_per_period, float(wheelbase[0]))
     nh = -1 if road.n_humps is None else int(road.n_humps)
@@ -192,6 +224,9 @@ def _profile_arrays(profile: SpeedProfile):
     xb, cv, cs = profile.kernel_arrays()
     if profile.v_min <= 0:
         raise ValueError("a speed profile must stay > 0 m/s")
+    if profile.v_max > MAX_SPEED:
+        raise ValueError(f"a speed profile must stay at or below {MAX_SPEED:.1f} m/s (1000 km/h), "
+                         f"got {profile.v_max:g} m/s")  # fmt: skip
     return xb, cv, cs
 
 
@@ -225,6 +260,8 @@ def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
     p, fast, act = _pack_vehicles(vehicle, 1, active)
     y = _check_y0(y0, 1)
     dt = _pass_step(profile, road, numerics)
+    check_work(profile.duration / dt, profile.duration / dt / numerics.steps_per_period,
+               numerics.steps_per_period, "this pass")  # fmt: skip
     k = _max_sections(profile, road)
     sec_t = np.full((1, k), np.nan)
     sec_v = np.full((1, k), np.nan)
@@ -287,8 +324,9 @@ def simulate_history(profile: SpeedProfile | float, vehicle: Vehicle = Vehicle()
     if not (isinstance(decimate, int) and decimate >= 1):
         raise ValueError(f"decimate must be a whole number >= 1, got {decimate!r}")
     if isinstance(profile, int | float):
-        if not (math.isfinite(profile) and profile > 0):
-            raise ValueError(f"speed must be a finite number > 0 m/s, got {profile!r}")
+        if not (math.isfinite(profile) and 0 < profile <= MAX_SPEED):
+            raise ValueError(f"speed must be > 0 and at most {MAX_SPEED:.1f} m/s (1000 km/h), "
+                             f"got {profile!r}")  # fmt: skip
         dt = road.period / (profile * numerics.steps_per_period)
         profile = constant_profile(float(profile), road, numerics)
     else:
@@ -297,8 +335,16 @@ def simulate_history(profile: SpeedProfile | float, vehicle: Vehicle = Vehicle()
     t_end = profile.duration if duration is None else min(float(duration), profile.duration)
     p, fast, act = _pack_vehicles(vehicle, 1, active)
     y = _check_y0(y0, 1)[0]
+    if not math.isfinite(t_end / dt):
+        raise ValueError(f"a time history of {t_end:g} s in steps of {dt:g} s is not finite")
+    check_work(t_end / dt, t_end / dt / numerics.steps_per_period, numerics.steps_per_period,
+               "this time history")  # fmt: skip
     n_steps = math.ceil(t_end / dt - 1e-9)
     n_hist = n_steps // decimate + 1
+    if n_hist > MAX_HISTORY_SAMPLES:
+        raise ValueError(f"this time history would keep {n_hist:.3g} samples (the bound is "
+                         f"{MAX_HISTORY_SAMPLES:.0e}); keep every n-th step with --decimate, or "
+                         "lower the speed, --transient or --periods")  # fmt: skip
     ht = np.full(n_hist, np.nan)
     hs = np.full(n_hist, np.nan)
     hv = np.full(n_hist, np.nan)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import out_of_range, rk4_step
-from ridechaos.road._humps import next_corner, road_piece
+from ridechaos.road._pieces import next_corner, road_piece
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1

@@ -1,13 +1,18 @@
-"""Datasets on disk: NetCDF through h5netcdf, written atomically."""
+"""Datasets on disk: NetCDF through h5netcdf, written atomically; JSON helpers.
 
-from ridechaos.io._dataset import (
-    check_writable,
-    git_revision,
-    load_dataset,
-    provenance,
-    save_dataset,
-)
-from ridechaos.io._json import jsonable, section_json
+Loaded on first use, so that a command's ``--help`` does not import xarray.
+"""
 
-__all__ = ["save_dataset", "load_dataset", "check_writable", "provenance", "git_revision",
-           "jsonable", "section_json"]
+from ridechaos._lazy import lazy
+
+__getattr__, __dir__, __all__ = lazy(__name__, {
+    "save_dataset": "ridechaos.io._dataset",
+    "load_dataset": "ridechaos.io._dataset",
+    "check_writable": "ridechaos.io._files",
+    "atomic_path": "ridechaos.io._files",
+    "write_text": "ridechaos.io._files",
+    "provenance": "ridechaos.io._dataset",
+    "git_revision": "ridechaos.io._dataset",
+    "jsonable": "ridechaos.io._json",
+    "section_json": "ridechaos.io._json",
+})  # fmt: skip

@@ -6,12 +6,12 @@ import datetime
 import functools
 import os
 import subprocess
-import tempfile
 from pathlib import Path
 
 import xarray as xr
 
 from ridechaos._version import __version__
+from ridechaos.io._files import atomic_path, check_writable  # noqa: F401  (re-exported)
 
 
 @functools.cache
@@ -47,23 +47,6 @@ def provenance() -> dict:
     return out
 
 
-def check_writable(folder: str | os.PathLike) -> Path:
-    """Make ``folder`` (if needed) and prove a file can be written there, before any work.
-
-    Raises ``ValueError`` with one line naming the folder and the reason.
-    """
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(prefix=".write-test-", dir=folder)
-        os.write(fd, b"x" * 4096)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise ValueError(f"cannot write to {folder}: {exc.strerror or exc}") from None
-    return folder
-
-
 def save_dataset(ds: xr.Dataset, path: str | os.PathLike,
                  groups: dict[str, xr.Dataset] | None = None) -> Path:  # fmt: skip
     """Write ``ds`` to ``path`` as NetCDF-4, with optional extra datasets as named groups.
@@ -72,22 +55,12 @@ def save_dataset(ds: xr.Dataset, path: str | os.PathLike,
     never leaves a truncated file nor destroys an existing one.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     ds = ds.copy()
     ds.attrs.update(provenance())
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
         for name, extra in (groups or {}).items():
             extra.to_netcdf(tmp, engine="h5netcdf", mode="a", group=name)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private; give it the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path
 
 

@@ -6,6 +6,7 @@ Kernels take plain arrays; this module is the one place that says which slot hol
 STATE_NAMES = ("x_b", "dx_b", "theta", "dtheta", "x_f", "dx_f", "x_r", "dx_r")
 STATE_UNITS = ("m", "m/s", "rad", "rad/s", "m", "m/s", "m", "m/s")
 N_STATE = 8
+DISPLACEMENT_NAMES = ("x_b", "theta", "x_f", "x_r")  # the four panels' variables
 
 # Physical parameters, in this order (Table 2 symbols).
 PHYSICAL = (

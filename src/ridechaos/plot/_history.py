@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ridechaos.io._files import atomic_path  # noqa: E402
+
 _LABELS = {
     "x_b": ("body heave $x_b$", "mm", 1e3),
     "theta": (r"pitch $\theta$", "mrad", 1e3),
@@ -67,7 +69,8 @@ def save_figure(fig, path: str | os.PathLike, formats=("png",)) -> list[Path]:
         target = path.with_suffix("." + fmt)
         # no creation date in the file: the same run gives the same bytes
         meta = {"Date": None} if fmt in ("svg", "pdf") else None
-        fig.savefig(target, dpi=130, metadata=meta)
+        with atomic_path(target) as tmp:
+            fig.savefig(tmp, dpi=130, metadata=meta, format=fmt)
         out.append(target)
     plt.close(fig)
     return out

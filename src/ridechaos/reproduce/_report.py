@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 from ridechaos._version import __version__
+from ridechaos.io._files import write_text
 from ridechaos.reproduce._claims import CASES, figure_stem
 
 PAPER = ("Nonlinear dynamic analysis of constant-speed and variable-speed of autonomous vehicle "
@@ -186,9 +187,9 @@ def write_report(out: Path, res: dict, command: str) -> list[Path]:
     out = Path(out)
     blocks = _blocks(res, command)
     md = out / "report.md"
-    md.write_text(_md(blocks))
+    write_text(md, _md(blocks))
     page = out / "report.html"
-    page.write_text(_html(blocks, out))
+    write_text(page, _html(blocks, out))
     listed = sorted(set(res["files"]) | {"report.md", "report.html"})
     manifest = {
         "ridechaos_version": __version__,
@@ -201,5 +202,5 @@ def write_report(out: Path, res: dict, command: str) -> list[Path]:
                   for p in listed],
     }  # fmt: skip
     man = out / "manifest.json"
-    man.write_text(json.dumps(manifest, indent=1))
+    write_text(man, json.dumps(manifest, indent=1))
     return [md, page, man]

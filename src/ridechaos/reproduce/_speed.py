@@ -8,9 +8,8 @@ from pathlib import Path
 from ridechaos.analysis import constant_sweep, halfcar_spectrum, zero_one_test
 from ridechaos.io import jsonable, section_json
 from ridechaos.model import STATE_NAMES
+from ridechaos.model._layout import DISPLACEMENT_NAMES as FOUR  # noqa: F401  (re-exported)
 from ridechaos.units import kmh_to_ms
-
-FOUR = ("x_b", "theta", "x_f", "x_r")
 
 
 def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:

@@ -17,6 +17,7 @@ import numpy as np
 from ridechaos.analysis import constant_sweep, merge_classes, pass_sweep, regions
 from ridechaos.integrate import Numerics, simulate_history
 from ridechaos.io import save_dataset
+from ridechaos.io._files import atomic_path, write_text
 from ridechaos.model import Vehicle
 from ridechaos.plot import plot_bifurcation, plot_four_panel, save_figure
 from ridechaos.reproduce._claims import CASES, claims, figure_stem, verdict
@@ -267,7 +268,7 @@ def _write_tables(out: Path, res: dict) -> list[Path]:
             rows.append({"case": name, "transient": "short", **r})
     cols = ["case", "transient", "class", "from_kmh", "to_kmh", "n_speeds", "boundary_kmh"]
     files.append(_csv(out / "regions.csv", rows, cols, csv))
-    (out / "regions.json").write_text(json.dumps(rows, indent=1))
+    write_text(out / "regions.json", json.dumps(rows, indent=1))
     files.append(out / "regions.json")
     claim_rows = []
     for name, case in res["cases"].items():
@@ -277,17 +278,17 @@ def _write_tables(out: Path, res: dict) -> list[Path]:
                                "found": json.dumps(c["found"]),
                                "found_short_transient": json.dumps(c["found_short_transient"])})
     files.append(_csv(out / "claims.csv", claim_rows, list(claim_rows[0]), csv))
-    (out / "claims.json").write_text(json.dumps(claim_rows, indent=1))
+    write_text(out / "claims.json", json.dumps(claim_rows, indent=1))
     files.append(out / "claims.json")
     files.append(_csv(out / "sensitivity.csv", res["sensitivity"], list(res["sensitivity"][0]),
                       csv))  # fmt: skip
-    (out / "sensitivity.json").write_text(json.dumps(res["sensitivity"], indent=1))
+    write_text(out / "sensitivity.json", json.dumps(res["sensitivity"], indent=1))
     files.append(out / "sensitivity.json")
     return files
 
 
 def _csv(path, rows, cols, csv):
-    with open(path, "w", newline="") as fh:
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
         w.writeheader()
         for r in rows:

@@ -1,5 +1,15 @@
-"""Road: consecutive trapezoidal speed-control humps."""
+"""The road: consecutive trapezoidal speed-control humps.
 
-from ridechaos.road._humps import HumpField, next_corner, road_piece
+``HumpField`` is a plain dataclass; the Numba functions ``road_piece`` and ``next_corner`` load
+on first use.
+"""
 
-__all__ = ["HumpField", "road_piece", "next_corner"]
+from ridechaos._lazy import lazy
+from ridechaos.road._humps import HumpField
+
+__getattr__, __dir__, _names = lazy(__name__, {
+    "road_piece": "ridechaos.road._pieces",
+    "next_corner": "ridechaos.road._pieces",
+})  # fmt: skip
+
+__all__ = ["HumpField", *_names]

@@ -6,7 +6,6 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
 
@@ -84,6 +83,8 @@ class HumpField:
 
     def height(self, s) -> np.ndarray:
         """Road height ``z(s)`` (m) at road coordinates ``s`` (m), any shape."""
+        from ridechaos.road._pieces import road_piece
+
         s = np.asarray(s, dtype=float)
         road = self.pack()
         out = np.empty_like(s)
@@ -95,6 +96,8 @@ class HumpField:
 
     def slope(self, s) -> np.ndarray:
         """Road slope ``dz/ds`` on the piece that starts at or before ``s`` (right-continuous)."""
+        from ridechaos.road._pieces import road_piece
+
         s = np.asarray(s, dtype=float)
         road = self.pack()
         out = np.empty_like(s)
@@ -122,6 +125,8 @@ class HumpField:
             (the same at the rear), ``foff, roff`` (hump index under each axle in period 0; in
             period ``n`` it is ``n + off``); and ``ds = L_p / N``.
         """
+        from ridechaos.road._pieces import road_piece
+
         n = int(steps_per_period)
         lp = self.period
         ds = lp / n
@@ -162,52 +167,3 @@ class HumpField:
                  for k, v in cols.items()}  # fmt: skip
         table["ds"] = ds
         return table
-
-
-@nb.njit(cache=True)
-def road_piece(s, road):
-    """The linear road piece under road coordinate ``s``.
-
-    Returns ``(z0, slope, s0)``: on the piece, ``z(x) = z0 + slope * (x - s0)``. A point on a
-    corner belongs to the piece that starts there. ``road`` is ``HumpField.pack()``.
-    """
-    h, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
-    k = math.floor(s / lp)
-    if k < 0 or (nh >= 0 and k >= nh):
-        return 0.0, 0.0, s
-    base = k * lp
-    r = s - base
-    if r < a:
-        return 0.0, h / a, base
-    if r < s1 - a:
-        return h, 0.0, base + a
-    if r < s1:
-        return h, -h / a, base + s1 - a
-    return 0.0, 0.0, base + s1
-
-
-@nb.njit(cache=True)
-def next_corner(s, road, tol):
-    """The first corner of the road beyond ``s + tol``: ``(position, kind)``.
-
-    ``kind`` is 0 at a hump's start, 1 at the top of its ramp, 2 at the start of its fall,
-    3 at its end; ``(inf, -1)`` when no corner lies ahead.
-    """
-    _, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
-    x = s + tol
-    k = math.floor(x / lp)
-    if k < 0:
-        k = 0
-    while True:
-        if nh >= 0 and k >= nh:
-            return math.inf, -1
-        base = k * lp
-        if base > x:
-            return base, 0
-        if base + a > x:
-            return base + a, 1
-        if base + s1 - a > x:
-            return base + s1 - a, 2
-        if base + s1 > x:
-            return base + s1, 3
-        k += 1

@@ -1,0 +1,30 @@
+"""The commands of ``ridechaos``: where each one lives and its one-line help.
+
+A leaf: it imports nothing, so that ``ridechaos --help`` lists the commands without loading any
+of them, and any module may read it without an import cycle. ``tests/test_startup.py`` checks
+that each line here is the command's own short help.
+"""
+
+# name -> (module, attribute, short help)
+COMMANDS = {
+    "simulate": ("ridechaos.cli._simulate", "simulate",
+                 "Simulate one constant speed or one speed profile."),
+    "sweep": ("ridechaos.cli._sweep", "sweep",
+              "Bifurcation sweep over a speed grid: sections, Lyapunov exponents, classes and "
+              "regions."),
+    "analyze": ("ridechaos.cli._analyze", "analyze",
+                "Analyse one constant speed: class and its evidence, Lyapunov spectrum, 0-1 test, "
+                "and the four-panel figures."),
+    "reproduce": ("ridechaos.cli._reproduce", "reproduce",
+                  "Run the paper's study (constant speed, deceleration, acceleration) and write a "
+                  "report."),
+    "advise": ("ridechaos.cli._advise", "advise",
+               "Speed advice over a hump field: speed windows ranked by comfort."),
+    "map": ("ridechaos.cli._advise", "chaos_map_command",
+            "Chaos map: the largest Lyapunov exponent and the motion class over speed x a "
+            "parameter."),
+    "info": ("ridechaos.cli._info", "info",
+             "What made a ridechaos file: kind, version, git revision, time, configuration."),
+    "config": ("ridechaos.cli._info", "config",
+               "Print a complete, commented configuration file (use it with --config FILE.toml)."),
+}  # fmt: skip

@@ -1,0 +1,54 @@
+"""The hump field's linear pieces and corners, as Numba functions the kernels call."""
+
+import math
+
+import numba as nb
+
+
+@nb.njit(cache=True)
+def road_piece(s, road):
+    """The linear road piece under road coordinate ``s``.
+
+    Returns ``(z0, slope, s0)``: on the piece, ``z(x) = z0 + slope * (x - s0)``. A point on a
+    corner belongs to the piece that starts there. ``road`` is ``HumpField.pack()``.
+    """
+    h, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
+    k = math.floor(s / lp)
+    if k < 0 or (nh >= 0 and k >= nh):
+        return 0.0, 0.0, s
+    base = k * lp
+    r = s - base
+    if r < a:
+        return 0.0, h / a, base
+    if r < s1 - a:
+        return h, 0.0, base + a
+    if r < s1:
+        return h, -h / a, base + s1 - a
+    return 0.0, 0.0, base + s1
+
+
+@nb.njit(cache=True)
+def next_corner(s, road, tol):
+    """The first corner of the road beyond ``s + tol``: ``(position, kind)``.
+
+    ``kind`` is 0 at a hump's start, 1 at the top of its ramp, 2 at the start of its fall,
+    3 at its end; ``(inf, -1)`` when no corner lies ahead.
+    """
+    _, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
+    x = s + tol
+    k = math.floor(x / lp)
+    if k < 0:
+        k = 0
+    while True:
+        if nh >= 0 and k >= nh:
+            return math.inf, -1
+        base = k * lp
+        if base > x:
+            return base, 0
+        if base + a > x:
+            return base + a, 1
+        if base + s1 - a > x:
+            return base + s1 - a, 2
+        if base + s1 > x:
+            return base + s1, 3
+        k += 1
