@@ -172,5 +172,5 @@ def test_bad_numerics_raise():
         rc.Numerics(transient=-1.0)
     with pytest.raises(ValueError, match="periods"):
         rc.Numerics(periods=0)
-    with pytest.raises(ValueError, match="speeds must be finite and > 0"):
+    with pytest.raises(ValueError, match="speeds must be > 0 and at most"):
         rc.strobe_sweep([-1.0])

@@ -15,3 +15,10 @@ def test_readme_has_the_two_commands():
 def test_ci_runs_the_readme_test_command():
     lines = (ROOT / ".ci" / "run").read_text().splitlines()
     assert TEST_COMMAND in lines
+
+
+def test_ci_runs_the_slow_tests_after_the_default_suite():
+    lines = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert lines.index("python -m pytest -m slow") > lines.index(TEST_COMMAND)
+    text = (ROOT / "README.md").read_text()
+    assert "python -m pytest -m slow" in text

@@ -163,12 +163,22 @@ def _has_kernels(work: Path, m: Mutant) -> bool:
     return "nb.njit" in (work / PKG / m.path).read_text()
 
 
-def _run(work: Path, tests: list[str], cache: Path, extra: list[str]) -> tuple[int, str]:
+def _run(work: Path, tests: list[str], cache: Path, extra: list[str],
+         timeout: float | None = None) -> tuple[int, str]:  # fmt: skip
+    """Run pytest on the copy; ``(-1, output)`` when it ran past ``timeout`` (a mutant that
+    makes the code loop for ever is killed by the time limit, as mutmut does)."""
     env = dict(os.environ, PYTHONPATH=str(work / "src"), NUMBA_CACHE_DIR=str(cache),
                PYTHONDONTWRITEBYTECODE="1")  # fmt: skip
     cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *extra, *tests]
-    r = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
-    return r.returncode, r.stdout + r.stderr
+    proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True)  # fmt: skip
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, 9)
+        out, _ = proc.communicate()
+        return -1, out or ""
+    return proc.returncode, out
 
 
 def _check_import(work: Path, cache: Path) -> None:
@@ -189,6 +199,8 @@ def main(argv=None) -> int:
     ap.add_argument("--full", action="store_true", help="run the whole default suite per mutant")
     ap.add_argument("--tests", nargs="+", help="test paths to run instead of the default selection")
     ap.add_argument("--workdir", type=Path, help="where the copies go (default: a temp folder)")
+    ap.add_argument("--timeout", type=float, default=None,
+                    help="seconds a mutant's run may take (default: 3 x the unmutated run + 120)")
     args = ap.parse_args(argv)
     ids = [m.id for m in MUTANTS]
     assert len(set(ids)) == len(ids), "duplicate mutant ids"
@@ -227,7 +239,10 @@ def main(argv=None) -> int:
         print(out[-3000:])
         print("mutation.py: the unmutated copy fails its tests; fix that first", file=sys.stderr)
         return 2
-    print(f"baseline: tests pass on the unmutated copy ({time.perf_counter() - t0:.0f} s)")
+    base_time = time.perf_counter() - t0
+    limit = args.timeout or 3 * base_time + 120
+    print(f"baseline: tests pass on the unmutated copy ({base_time:.0f} s); "
+          f"a mutant may take {limit:.0f} s", flush=True)  # fmt: skip
     survived = []
     for m in chosen:
         _copy_repo(work, pristine)
@@ -237,7 +252,7 @@ def main(argv=None) -> int:
             cache = base / f"cache-{m.id}"
             shutil.rmtree(cache, ignore_errors=True)
         t0 = time.perf_counter()
-        rc, out = _run(work, tests, cache, [])
+        rc, out = _run(work, tests, cache, [], timeout=limit)
         dt = time.perf_counter() - t0
         if cache is not shared:
             shutil.rmtree(cache, ignore_errors=True)
@@ -248,6 +263,9 @@ def main(argv=None) -> int:
         elif rc == 5:
             verdict = "NO TESTS"
             survived.append(m.id)
+        elif rc == -1:
+            verdict = "killed"
+            failed = [f"the time limit ({limit:.0f} s): the mutant makes the code hang"]
         else:
             verdict = "killed"
         by = failed[0] if failed else ""

@@ -68,10 +68,14 @@ def region_rows(ds, transient):
               help="start a local Dask cluster with this many worker processes")
 @click.option("--scheduler", default=None,
               help="address of a running Dask scheduler (e.g. tcp://host:8786) to send chunks to")
+@click.option("--section-dtype", type=click.Choice(["float64", "float32"]), default="float64",
+              show_default=True,
+              help="precision of the sections stored in sweep.nc (float32: a third of the size; "
+                   "the classes and exponents are computed in float64 either way)")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 @with_model
 def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, k, lead_in, out,
-          chunk, resume, workers, scheduler, quiet):  # fmt: skip
+          chunk, resume, workers, scheduler, section_dtype, quiet):  # fmt: skip
     """Bifurcation sweep over a speed grid: sections, Lyapunov exponents, classes and regions.
 
     Writes DIR/sweep.nc, DIR/bifurcation.{png,svg} and DIR/regions.{csv,json}.
@@ -89,7 +93,7 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
         kw = {"v_from_kmh": lo, "v_to_kmh": hi} if mode == "accelerate" else {
             "v_from_kmh": hi, "v_to_kmh": lo}  # fmt: skip
         ds = pass_sweep(mode, vehicle, road, numerics, k=k, lead_in=lead_in, **kw)
-        written.append(save_dataset(ds, folder / "sweep.nc"))
+        written.append(save_dataset(ds, folder / "sweep.nc", section_dtype=section_dtype))
         title = f"{mode} pass {kw['v_from_kmh']:g} -> {kw['v_to_kmh']:g} km/h, k = {k:g}"
         written += save_figure(plot_bifurcation(ds, title=title), folder / "bifurcation",
                                formats=("png", "svg"))  # fmt: skip
@@ -107,7 +111,7 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
         finally:
             if client is not None:
                 client.close()
-        written.append(save_dataset(ds, folder / "sweep.nc"))
+        written.append(save_dataset(ds, folder / "sweep.nc", section_dtype=section_dtype))
         shutil.rmtree(folder / "chunks", ignore_errors=True)  # merged and saved: not needed again
         rows = region_rows(ds, numerics.transient)
         title = f"constant speed ({mode}), transient {numerics.transient:g} s"
@@ -116,7 +120,8 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
         if compare_transient is not None:
             short = numerics.replace(transient=compare_transient)
             ds2 = run_sweep(vehicle, road, short, speeds, mode, not quiet, label="comparison")
-            written.append(save_dataset(ds2, folder / "sweep_short_transient.nc"))
+            written.append(save_dataset(ds2, folder / "sweep_short_transient.nc",
+                                        section_dtype=section_dtype))  # fmt: skip
             rows += region_rows(ds2, compare_transient)
             title2 = f"constant speed ({mode}), transient {compare_transient:g} s"
             written += save_figure(plot_bifurcation(ds2, title=title2),

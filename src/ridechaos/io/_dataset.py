@@ -47,20 +47,50 @@ def provenance() -> dict:
     return out
 
 
-def save_dataset(ds: xr.Dataset, path: str | os.PathLike,
-                 groups: dict[str, xr.Dataset] | None = None) -> Path:  # fmt: skip
-    """Write ``ds`` to ``path`` as NetCDF-4, with optional extra datasets as named groups.
+SECTION_DTYPES = ("float64", "float32")
 
-    The file is written beside its target and renamed into place, so an interrupted write
-    never leaves a truncated file nor destroys an existing one.
+
+def _encoding(ds: xr.Dataset, section_dtype: str) -> dict:
+    """Per-variable NetCDF-4 encoding: numeric variables deflated (shuffle + zlib level 4, the
+    filters every HDF5 / netCDF-4 reader has); with ``section_dtype="float32"`` the sections,
+    time histories and per-period log stretches are stored in single precision (7 significant
+    digits: enough for figures and classes, not for restarting a run; final states, times and
+    the evidence stay float64)."""
+    enc = {}
+    for name, var in ds.variables.items():
+        if var.dtype.kind not in "fiu" or var.ndim == 0:
+            continue
+        e = {"zlib": True, "complevel": 4, "shuffle": True}
+        single = name in ("section", "state", "log_stretch") and var.dtype.kind == "f"
+        if section_dtype == "float32" and single:
+            e["dtype"] = "float32"
+        enc[name] = e
+    return enc
+
+
+def save_dataset(ds: xr.Dataset, path: str | os.PathLike,
+                 groups: dict[str, xr.Dataset] | None = None,
+                 section_dtype: str = "float64") -> Path:  # fmt: skip
+    """Write ``ds`` to ``path`` as compressed NetCDF-4, with optional extra datasets as named
+    groups.
+
+    Numeric variables are stored with the shuffle and zlib filters (lossless, bit for bit);
+    ``section_dtype="float32"`` stores sections and histories in single precision. The file
+    is written beside its target and renamed into place, so an interrupted write never leaves
+    a truncated file nor destroys an existing one.
     """
+    if section_dtype not in SECTION_DTYPES:
+        raise ValueError(f"section_dtype must be one of {', '.join(SECTION_DTYPES)}, "
+                         f"got {section_dtype!r}")  # fmt: skip
     path = Path(path)
     ds = ds.copy()
     ds.attrs.update(provenance())
+    ds.attrs["section_dtype"] = section_dtype
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf")
+        ds.to_netcdf(tmp, engine="h5netcdf", encoding=_encoding(ds, section_dtype))
         for name, extra in (groups or {}).items():
-            extra.to_netcdf(tmp, engine="h5netcdf", mode="a", group=name)
+            extra.to_netcdf(tmp, engine="h5netcdf", mode="a", group=name,
+                            encoding=_encoding(extra, section_dtype))  # fmt: skip
     return path
 
 

@@ -1,0 +1,260 @@
+"""Periodic orbits of the half car at constant speed: batched shooting over speeds, and
+continuation in speed or in any numeric parameter of the vehicle or the road.
+
+The map is the stroboscopic map of the constant-speed kernel (same road table, same RK4
+sub-steps), evaluated with its exact derivative by :func:`ridechaos.integrate._tangent.
+orbit_kernel`. The section point is the state at ``t = k T`` with the front axle at a hump's
+start, as in :func:`ridechaos.strobe_sweep`, so orbits and sections compare directly.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from ridechaos.analysis._orbits import (
+    Branch,
+    Orbit,
+    _continue,
+    sorted_multipliers,
+)
+from ridechaos.integrate import Numerics
+from ridechaos.integrate._api import _pack_vehicles, configuration
+from ridechaos.integrate._tangent import orbit_kernel
+from ridechaos.model import STATE_NAMES, Vehicle
+from ridechaos.road import HumpField
+
+EVENT_NAMES = ("lift_off_front", "lift_off_rear", "damper_switch_front", "damper_switch_rear")
+
+# parameters a branch can be continued in: name -> (object, field)
+CONTINUATION_PARAMETERS = {
+    "speed": ("speed", None),
+    "hump-height": ("road", "h"), "hump-length": ("road", "S1"), "gap": ("road", "S2"),
+    "ramp": ("road", "a"),
+    **{name.replace("_", "-"): ("vehicle", name) for name in (
+        "m_b", "J", "m_f", "m_r", "k_f1", "k_r1", "k_f2", "k_r2", "c_f1", "c_r1", "c_f2u",
+        "c_f2d", "c_r2u", "c_r2d")},
+}  # fmt: skip
+
+
+class HalfCarMap:
+    """The period-``n`` stroboscopic map of the half car on an endless hump field."""
+
+    def __init__(self, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
+                 numerics: Numerics = Numerics(), n: int = 1, active=None):  # fmt: skip
+        if road.n_humps is not None:
+            raise ValueError("periodic orbits need an endless hump field (no --humps)")
+        if not (isinstance(n, int | np.integer) and n >= 1):
+            raise ValueError(f"n must be a whole number >= 1, got {n!r}")
+        self.vehicle, self.road, self.numerics, self.n, self.active = (vehicle, road, numerics,
+                                                                       int(n), active)  # fmt: skip
+        self.tab = road.strobe_table(numerics.steps_per_period, vehicle.wheelbase)
+        # first period index from which both axles are on the (periodic) field
+        self.n_base = int(max(0, -np.min(self.tab["foff"]), -np.min(self.tab["roff"])))
+
+    def with_hump_height(self, h: float) -> HalfCarMap:
+        """The same map for another hump height: the road table scales with ``h`` (its pieces
+        and sub-steps do not move), so no table is rebuilt."""
+        if self.road.h == 0:
+            return HalfCarMap(self.vehicle, self.road.replace(h=h), self.numerics, self.n,
+                              self.active)  # fmt: skip
+        out = object.__new__(HalfCarMap)
+        out.__dict__.update(self.__dict__)
+        out.road = self.road.replace(h=h)
+        f = h / self.road.h
+        out.tab = {k: (v * f if k in ("zf", "sf", "zr", "sr") else v) for k, v in self.tab.items()}
+        return out
+
+    def evaluate_batch(self, y, speeds, vehicles=None):
+        """``(P^n(y), M, int tr J, events, status)`` for states ``y`` (M, 8) at ``speeds``."""
+        y = np.array(np.atleast_2d(y), dtype=float, order="C")
+        v = np.array(np.atleast_1d(speeds), dtype=float, order="C")
+        m = v.size
+        if vehicles is None and m == 1:
+            if getattr(self, "_packed1", None) is None:
+                self._packed1 = _pack_vehicles(self.vehicle, 1, self.active)
+                self._packed1 = (np.ascontiguousarray(self._packed1[0].T), *self._packed1[1:])
+            p, fast, act = self._packed1
+        else:
+            p, fast, act = _pack_vehicles(self.vehicle if vehicles is None else vehicles, m,
+                                          self.active)  # fmt: skip
+            p = np.ascontiguousarray(p.T)
+        t = self.tab
+        out_y = np.empty((m, 8))
+        out_m = np.empty((m, 8, 8))
+        out_tr = np.empty(m)
+        out_ev = np.empty((m, 4), dtype=np.int64)
+        status = np.empty(m, dtype=np.int8)
+        orbit_kernel(y, v, p, fast, act, t["frac"], t["zf"], t["sf"], t["zr"], t["sr"],
+                     t["foff"], t["roff"], t["ds"], self.n_base, self.n, out_y, out_m, out_tr,
+                     out_ev, status)  # fmt: skip
+        return out_y, out_m, out_tr, out_ev, status
+
+    def period(self, speed: float) -> float:
+        return self.road.period / speed
+
+
+def _newton_batch(hmap: HalfCarMap, y0, speeds, tol, max_iter):
+    """Newton on every speed at once (the converged ones drop out of the batch)."""
+    y = np.array(y0, dtype=float)
+    v = np.asarray(speeds, dtype=float)
+    m = v.size
+    conv = np.zeros(m, dtype=bool)
+    iters = np.zeros(m, dtype=np.int64)
+    active = np.arange(m)
+    for it in range(1, max_iter + 1):
+        if active.size == 0:
+            break
+        py, mm, _, _, st = hmap.evaluate_batch(y[active], v[active])
+        r = py - y[active]
+        bad = (st != 0) | ~np.all(np.isfinite(r), axis=1)
+        dy = np.zeros_like(r)
+        good = ~bad
+        if np.any(good):
+            a = mm[good] - np.eye(8)[None]
+            try:
+                dy[good] = np.linalg.solve(a, -r[good][..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                bad = np.ones_like(bad)
+        y[active[good]] += dy[good]
+        iters[active] = it
+        scale = 1.0 + np.max(np.abs(y[active]), axis=1)
+        done = good & (np.max(np.abs(dy), axis=1) < tol * scale)
+        conv[active[done]] = True
+        y[active[bad]] = np.nan
+        active = active[~(done | bad)]
+    return y, conv, iters
+
+
+def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
+                   numerics: Numerics = Numerics(), n: int = 1, y0=None, tol: float = 1e-12,
+                   max_iter: int = 25, active=None) -> xr.Dataset:  # fmt: skip
+    """Period-``n`` orbits at constant ``speeds`` (m/s), all speeds in lockstep.
+
+    The start of Newton at each speed is ``y0`` (default: a short run from rest, the section
+    after ``min(transient, 10 s)``). A converged orbit with every ``|mu| < 1`` is certified
+    ``stable``; Newton's residual, the iteration count and the Liouville residual
+    ``|ln|det M| - int tr J dt|`` are kept as its evidence.
+
+    Returns an ``xarray.Dataset`` with ``point`` (speed, variable), ``multipliers_re`` and
+    ``multipliers_im`` (speed, mu), ``max_modulus``, ``floquet_exponent`` (largest, 1/s),
+    ``stable``, ``converged``, ``residual``, ``iterations``, ``liouville_residual`` and
+    ``events`` (speed, event) over the n periods.
+    """
+    from ridechaos.integrate import strobe_sweep
+
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    hmap = HalfCarMap(vehicle, road, numerics, n, active)
+    if y0 is None:
+        warm = numerics.replace(transient=min(numerics.transient, 10.0), periods=1)
+        guess = strobe_sweep(v, vehicle, road, warm, active=active)["section"].values[:, 0]
+        guess = np.where(np.isfinite(guess), guess, 0.0)
+    else:
+        guess = np.broadcast_to(np.asarray(y0, dtype=float), (v.size, 8)).copy()
+    y, conv, iters = _newton_batch(hmap, guess, v, tol, max_iter)
+    safe = np.where(np.isfinite(y), y, 0.0)
+    py, mm, tr, ev, st = hmap.evaluate_batch(safe, v)
+    res = np.max(np.abs(py - safe), axis=1)
+    conv &= (st == 0) & (res < 1e3 * tol * (1 + np.max(np.abs(safe), axis=1)))
+    mus = np.array([sorted_multipliers(m) if np.all(np.isfinite(m)) else np.full(8, np.nan)
+                    for m in mm])  # fmt: skip
+    with np.errstate(divide="ignore", invalid="ignore"):
+        liou = np.abs(np.log(np.abs(np.linalg.det(mm))) - tr)
+        maxmod = np.max(np.abs(mus), axis=1)
+        period = road.period / v
+        floquet = np.log(maxmod) / (n * period)
+    point = np.where(conv[:, None], y, np.nan)
+    cfg = configuration(vehicle, road, numerics, active, n=int(n), kind="periodic orbits")
+    from ridechaos.units import ms_to_kmh
+
+    return xr.Dataset(
+        {
+            "point": (("speed", "variable"), point, {"long_name": "section point of the orbit"}),
+            "multipliers_re": (("speed", "mu"), mus.real),
+            "multipliers_im": (("speed", "mu"), mus.imag),
+            "max_modulus": ("speed", maxmod, {"long_name": "largest Floquet multiplier modulus"}),
+            "floquet_exponent": ("speed", floquet, {"units": "1/s",
+                                                    "long_name": "ln max|mu| / (n T)"}),
+            "stable": ("speed", conv & (maxmod < 1.0)),
+            "converged": ("speed", conv),
+            "residual": ("speed", res, {"long_name": "max |P^n(y) - y| at the orbit"}),
+            "iterations": ("speed", iters),
+            "liouville_residual": ("speed", liou),
+            "events": (("speed", "event"), ev),
+        },
+        coords={"speed": ("speed", v, {"units": "m/s"}),
+                "speed_kmh": ("speed", ms_to_kmh(v), {"units": "km/h"}),
+                "variable": list(STATE_NAMES), "mu": np.arange(8), "event": list(EVENT_NAMES)},
+        attrs={"title": "ridechaos periodic orbits", "kind": "periodic orbits", "n": int(n),
+               "configuration": json.dumps(cfg, sort_keys=True)},
+    )  # fmt: skip
+
+
+def halfcar_orbit(speed: float, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
+                  numerics: Numerics = Numerics(), n: int = 1, **kw) -> Orbit:  # fmt: skip
+    """One orbit at ``speed`` (m/s), as an :class:`~ridechaos.analysis.Orbit` (plus events)."""
+    ds = halfcar_orbits([speed], vehicle, road, numerics, n, **kw)
+    mu = ds["multipliers_re"].values[0] + 1j * ds["multipliers_im"].values[0]
+    orb = Orbit(point=ds["point"].values[0], multipliers=mu,
+                converged=bool(ds["converged"].values[0]), residual=float(ds["residual"].values[0]),
+                iterations=int(ds["iterations"].values[0]), period=road.period / speed, n=int(n),
+                liouville_residual=float(ds["liouville_residual"].values[0]), parameter=speed)  # fmt: skip
+    orb.events = {k: int(x) for k, x in zip(EVENT_NAMES, ds["events"].values[0], strict=True)}
+    return orb
+
+
+def _apply(parameter, value, vehicle, road):
+    what, fld = CONTINUATION_PARAMETERS[parameter]
+    if what == "road":
+        return vehicle, road.replace(**{fld: value})
+    return vehicle.replace(**{fld: value}), road
+
+
+def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle = Vehicle(),
+                     road: HumpField = HumpField(), numerics: Numerics = Numerics(),
+                     speed: float | None = None, n: int = 1, y0=None, ds: float | None = None,
+                     ds_max: float | None = None, tol: float = 1e-10,
+                     max_points: int = 5000) -> Branch:  # fmt: skip
+    """Continue the half car's period-``n`` orbit in ``parameter`` from ``start`` to ``stop``
+    (SI units; ``speed`` in m/s; other parameters at the constant ``speed``), locating folds,
+    period doublings, tori and grazings (a change of the events per period: a tyre starting or
+    stopping to leave the road, a damper switching direction a different number of times)."""
+    if parameter not in CONTINUATION_PARAMETERS:
+        raise ValueError(f"parameter must be one of {', '.join(CONTINUATION_PARAMETERS)}, "
+                         f"got {parameter!r}")  # fmt: skip
+    if parameter != "speed" and not (speed is not None and speed > 0):
+        raise ValueError("continuation in a vehicle or road parameter needs a speed > 0")
+    base = HalfCarMap(vehicle, road, numerics, n)
+
+    def hmap_for(value):
+        if parameter == "speed":
+            return base, value
+        if parameter == "hump-height":
+            return base.with_hump_height(value), speed
+        veh, rd = _apply(parameter, value, vehicle, road)
+        return HalfCarMap(veh, rd, numerics, n), speed
+
+    def evaluate(y, p):
+        hm, v = hmap_for(p)
+        py, mm, tr, _, st = hm.evaluate_batch(y[None], [v])
+        if st[0] != 0:
+            return np.full(8, np.nan), np.full((8, 8), np.nan), np.nan
+        return py[0], mm[0], float(tr[0])
+
+    def events_of(y, p):
+        hm, v = hmap_for(p)
+        return tuple(int(e) for e in hm.evaluate_batch(y[None], [v])[3][0])
+
+    if y0 is None:
+        v0, veh0, rd0 = (start, vehicle, road) if parameter == "speed" else (
+            speed, *_apply(parameter, start, vehicle, road))  # fmt: skip
+        y0 = halfcar_orbits([v0], veh0, rd0, numerics, n)["point"].values[0]
+        if not np.all(np.isfinite(y0)):
+            raise ValueError(f"no period-{n} orbit found at {parameter} = {start:g}")
+    br = _continue(evaluate, np.asarray(y0, float), float(start), float(stop),
+                   ds0=ds or 0.01, ds_max=ds_max or 0.2, tol=tol, max_iter=12,
+                   max_points=max_points, events_of=events_of, name=parameter,
+                   locate_tol=1e-9)  # fmt: skip
+    return br

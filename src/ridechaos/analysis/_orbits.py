@@ -1,0 +1,432 @@
+"""Periodic orbits of periodically forced systems: shooting on the stroboscopic map, Floquet
+multipliers, and pseudo-arclength continuation with bifurcation detection.
+
+The period is fixed by the forcing (``n T``), so there is no phase condition and no trivial
+multiplier: Newton solves ``P^n(y) - y = 0`` where ``P`` is the RK4 map over one forcing period.
+Its Jacobian ``M`` is the derivative of that *discrete* map, carried through the same RK4 stages
+(the variational equations of the scheme, not of the flow), so Newton converges quadratically
+and the multipliers are those of the map that is integrated.
+
+Everything here works on an *evaluator*, ``evaluate(y, p) -> (P^n(y), M, trace_integral)``,
+so the generic ODE layer (:func:`periodic_orbit`, :func:`continue_orbit`) and the half car's
+batched kernel share the Newton, continuation and detection code.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ridechaos.analysis._systems import ODESystem
+
+KINDS = ("fold", "period-doubling", "torus", "grazing")
+
+
+# -- the RK4 map and its derivative for a generic ODE ------------------------------------------
+
+def rk4_map_with_tangent(system: ODESystem, y, t0: float, period: float, steps: int,
+                         n: int = 1):  # fmt: skip
+    """``(y(t0 + n T), M, int tr J dt)``: ``n * steps`` RK4 steps and the exact derivative of
+    that discrete map, ``M = d y_end / d y0`` (from the system's Jacobian at every stage; with
+    no analytic Jacobian, central differences make ``M`` approximate)."""
+    y = np.array(y, dtype=float)
+    d = y.size
+    m = np.eye(d)
+    h = period / steps
+    t = t0
+    tr = 0.0
+    for _ in range(n * steps):
+        k1 = system.rhs(t, y)
+        j1 = system.jacobian(t, y)
+        dk1 = j1 @ m
+        y2 = y + 0.5 * h * k1
+        k2 = system.rhs(t + 0.5 * h, y2)
+        j2 = system.jacobian(t + 0.5 * h, y2)
+        dk2 = j2 @ (m + 0.5 * h * dk1)
+        y3 = y + 0.5 * h * k2
+        k3 = system.rhs(t + 0.5 * h, y3)
+        j3 = system.jacobian(t + 0.5 * h, y3)
+        dk3 = j3 @ (m + 0.5 * h * dk2)
+        y4 = y + h * k3
+        k4 = system.rhs(t + h, y4)
+        j4 = system.jacobian(t + h, y4)
+        dk4 = j4 @ (m + h * dk3)
+        y = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        m = m + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4)
+        tr += h / 6.0 * (np.trace(j1) + 2 * np.trace(j2) + 2 * np.trace(j3) + np.trace(j4))
+        t += h
+    return y, m, tr
+
+
+# -- results ------------------------------------------------------------------------------------
+
+@dataclass
+class Orbit:
+    """A periodic orbit of the stroboscopic map, as Newton left it.
+
+    ``point`` is the state at the section (``t = 0 mod n T``); ``multipliers`` the eigenvalues of
+    the monodromy matrix of the RK4 map, largest modulus first; ``floquet_exponents``
+    ``ln|mu| / (n T)`` (1/s); ``liouville_residual`` ``|ln|det M| - int tr J dt|`` (zero for the
+    flow, O(h^4) for RK4: a check that ``M`` belongs to the trajectory).
+    """
+
+    point: np.ndarray
+    multipliers: np.ndarray
+    converged: bool
+    residual: float
+    iterations: int
+    period: float
+    n: int
+    liouville_residual: float
+    parameter: float | None = None
+
+    @property
+    def max_modulus(self) -> float:
+        return float(np.max(np.abs(self.multipliers)))
+
+    @property
+    def stable(self) -> bool:
+        return bool(self.converged and self.max_modulus < 1.0)
+
+    @property
+    def floquet_exponents(self) -> np.ndarray:
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(self.multipliers)) / (self.n * self.period)
+
+    def to_dict(self) -> dict:
+        return {
+            "point": [float(x) for x in self.point],
+            "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
+            "max_modulus": self.max_modulus, "stable": self.stable,
+            "floquet_exponents": [float(x) for x in self.floquet_exponents],
+            "converged": self.converged, "newton_iterations": self.iterations,
+            "residual": self.residual, "period_s": self.period, "n": self.n,
+            "liouville_residual": self.liouville_residual,
+            **({} if self.parameter is None else {"parameter": self.parameter}),
+        }  # fmt: skip
+
+
+def sorted_multipliers(m: np.ndarray) -> np.ndarray:
+    mu = np.linalg.eigvals(m)
+    return mu[np.lexsort((-mu.imag, -np.abs(mu)))]
+
+
+def newton(evaluate: Callable, y0, p, *, tol: float = 1e-11, max_iter: int = 30):
+    """Solve ``P(y; p) = y`` by Newton with the map's exact Jacobian.
+
+    ``evaluate(y, p) -> (P(y), M, trace_integral)``. Converged when the update and the residual
+    are below ``tol`` relative to ``1 + |y|`` (max norm). Returns
+    ``(y, M, trace_integral, converged, residual, iterations)``.
+    """
+    y = np.array(y0, dtype=float)
+    d = y.size
+    for it in range(1, max_iter + 1):
+        py, m, tr = evaluate(y, p)
+        r = py - y
+        if not np.all(np.isfinite(r)):
+            return y, m, tr, False, np.inf, it
+        try:
+            dy = np.linalg.solve(m - np.eye(d), -r)
+        except np.linalg.LinAlgError:
+            return y, m, tr, False, float(np.max(np.abs(r))), it
+        y = y + dy
+        scale = 1.0 + np.max(np.abs(y))
+        if np.max(np.abs(dy)) < tol * scale:
+            py, m, tr = evaluate(y, p)
+            res = float(np.max(np.abs(py - y)))
+            return y, m, tr, res < 1e3 * tol * scale, res, it
+    py, m, tr = evaluate(y, p)
+    return y, m, tr, False, float(np.max(np.abs(py - y))), max_iter
+
+
+def _orbit_from(evaluate, y0, p, period, n, tol, max_iter, parameter=None) -> Orbit:
+    y, m, tr, ok, res, it = newton(evaluate, y0, p, tol=tol, max_iter=max_iter)
+    with np.errstate(divide="ignore"):
+        liou = float(abs(np.log(abs(np.linalg.det(m))) - tr))
+    return Orbit(point=y, multipliers=sorted_multipliers(m), converged=bool(ok), residual=res,
+                 iterations=it, period=float(period), n=int(n), liouville_residual=liou,
+                 parameter=parameter)  # fmt: skip
+
+
+def _ode_evaluator(system_of: Callable, period_of: Callable, steps: int, n: int):
+    def evaluate(y, p):
+        return rk4_map_with_tangent(system_of(p), y, 0.0, period_of(p), steps, n)
+
+    return evaluate
+
+
+def periodic_orbit(system: ODESystem, y0, *, period: float, n: int = 1, steps: int = 256,
+                   tol: float = 1e-11, max_iter: int = 30) -> Orbit:  # fmt: skip
+    """The period-``n`` orbit of a system forced with period ``period`` (its section at
+    ``t = 0``), by Newton from ``y0`` on the RK4 stroboscopic map with ``steps`` steps per period.
+
+    Returns an :class:`Orbit`: section point, multipliers (complex, largest modulus first),
+    whether Newton converged and its residual, Floquet exponents, stability.
+    """
+    _check_shooting(period, n, steps)
+    ev = _ode_evaluator(lambda p: system, lambda p: period, steps, n)
+    return _orbit_from(ev, y0, None, period, n, tol, max_iter)
+
+
+def _check_shooting(period, n, steps):
+    if not (np.isfinite(period) and period > 0):
+        raise ValueError(f"period must be a finite number > 0, got {period!r}")
+    if not (isinstance(n, int | np.integer) and n >= 1):
+        raise ValueError(f"n must be a whole number >= 1, got {n!r}")
+    if not (isinstance(steps, int | np.integer) and steps >= 4):
+        raise ValueError(f"steps must be a whole number >= 4, got {steps!r}")
+
+
+# -- test functions -------------------------------------------------------------------------------
+
+def test_functions(mu: np.ndarray) -> dict:
+    """Real test functions of the multipliers whose sign changes mark the codimension-1
+    bifurcations of a map: ``fold`` ``prod(1 - mu)`` (a multiplier through +1),
+    ``period-doubling`` ``prod(1 + mu)`` (through -1), ``torus`` ``|mu_c| - 1`` for the complex
+    pair of largest modulus (a pair through the unit circle; NaN without complex pair, so a
+    neutral saddle, a real pair with product 1, is not taken for a torus)."""
+    mu = np.asarray(mu)
+    fold = float(np.real(np.prod(1.0 - mu)))
+    pd = float(np.real(np.prod(1.0 + mu)))
+    cplx = mu[np.abs(mu.imag) > 1e-9 * np.maximum(1.0, np.abs(mu))]
+    torus = float(np.max(np.abs(cplx)) - 1.0) if cplx.size else np.nan
+    return {"fold": fold, "period-doubling": pd, "torus": torus}
+
+
+# -- continuation ---------------------------------------------------------------------------------
+
+@dataclass
+class Branch:
+    """A branch of period-``n`` orbits against a parameter.
+
+    ``parameter`` (K,), ``points`` (K, d), ``multipliers`` (K, d) complex, ``stable`` (K,),
+    ``bifurcations``: dicts with ``kind`` (``fold``, ``period-doubling``, ``torus``,
+    ``grazing``), ``parameter``, ``multipliers`` and ``point``; ``events``: per point, the
+    evaluator's event signature when it gives one (a change of it along the branch is a grazing).
+    """
+
+    parameter: np.ndarray
+    points: np.ndarray
+    multipliers: np.ndarray
+    stable: np.ndarray
+    residual: np.ndarray
+    bifurcations: list = field(default_factory=list)
+    events: list = field(default_factory=list)
+    name: str = "p"
+    reached: bool = True
+
+    def max_modulus(self) -> np.ndarray:
+        return np.max(np.abs(self.multipliers), axis=1)
+
+
+def _tangent(m, fp, prev=None):
+    """Unit null vector of ``[M - I | F_p]`` (d x (d+1)), oriented along ``prev``."""
+    d = m.shape[0]
+    a = np.hstack([m - np.eye(d), fp[:, None]])
+    _, _, vt = np.linalg.svd(a)
+    t = vt[-1]
+    if prev is not None and np.dot(t, prev) < 0:
+        t = -t
+    return t
+
+
+def _fp(evaluate, y, p, dp):
+    """dF/dp by central differences in the parameter (F = P(y; p) - y)."""
+    a, _, _ = evaluate(y, p + dp)
+    b, _, _ = evaluate(y, p - dp)
+    return (a - b) / (2 * dp)
+
+
+def _correct(evaluate, x_pred, t, x_prev, ds, tol, max_iter, pscale):
+    """Newton on ``F(y, p) = 0`` with the arclength condition ``t . (x - x_prev) = ds``.
+
+    ``dF/dy`` is the map's exact Jacobian at every iteration; ``dF/dp`` (central differences,
+    two more evaluations) is taken once, at the predicted point: the corrector stays quadratic
+    in ``y`` and the parameter column costs no more than it must."""
+    x = x_pred.copy()
+    d = x.size - 1
+    fp = None
+    for it in range(1, max_iter + 1):
+        y, p = x[:d], x[d]
+        py, m, tr = evaluate(y, p)
+        r = py - y
+        if not (np.all(np.isfinite(r)) and np.all(np.isfinite(m))):
+            return None
+        if fp is None:
+            fp = _fp(evaluate, y, p, 1e-6 * pscale)
+        jac = np.vstack([np.hstack([m - np.eye(d), fp[:, None]]), t[None, :]])
+        rhs = -np.concatenate([r, [np.dot(t, x - x_prev) - ds]])
+        try:
+            dx = np.linalg.solve(jac, rhs)
+        except np.linalg.LinAlgError:
+            return None
+        x = x + dx
+        if np.max(np.abs(dx)) < tol * (1.0 + np.max(np.abs(x))):
+            py, m, tr = evaluate(x[:d], x[d])
+            if not np.all(np.isfinite(py)):
+                return None
+            return x, m, tr, it, float(np.max(np.abs(py - x[:d])))
+    return None
+
+
+def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, events_of,
+              name, locate_tol):  # fmt: skip
+    """Pseudo-arclength continuation from ``(y0, p0)`` towards ``p1``.
+
+    The arclength is measured in scaled variables: the state over its largest component on
+    the first orbit, the parameter over ``|p1 - p0|``; so ``ds`` is a fraction of the way and
+    an orbit whose velocities are large does not shrink the parameter steps. ``ds0`` and
+    ``ds_max`` are in those units (fractions of the parameter span when the orbit is still)."""
+    y, m, tr, ok, res, _ = newton(evaluate, y0, p0, tol=tol, max_iter=max_iter)
+    if not ok:
+        raise ValueError(f"no periodic orbit found at {name} = {p0:g} (Newton residual {res:.2g})")
+    d = y.size
+    big = np.max(np.abs(y))
+    wy = np.full(d, big if big > 0 else 1.0)
+    wp = abs(p1 - p0)
+
+    def ev(ys, ps):
+        py, mm, trr = evaluate(ys * wy, ps * wp)
+        return py / wy, mm * wy[None, :] / wy[:, None], trr
+
+    ys, q0, q1 = y / wy, p0 / wp, p1 / wp
+    pscale = max(abs(q0), abs(q1), 1e-12)
+    direction = np.sign(q1 - q0) or 1.0
+    m = m * wy[None, :] / wy[:, None]
+    fp = _fp(ev, ys, q0, 1e-6 * pscale)
+    t = _tangent(m, fp)
+    if np.sign(t[-1]) != direction:
+        t = -t
+    xs, ms, res_list = [np.concatenate([ys, [q0]])], [m], [res]
+    evs = [events_of(y, p0)] if events_of else []
+    ds = ds0
+    reached = False
+    while len(xs) < max_points:
+        x_prev = xs[-1]
+        pred = x_prev + ds * t
+        got = _correct(ev, pred, t, x_prev, ds, tol, max_iter, pscale)
+        if got is None:
+            ds *= 0.5
+            if abs(ds) < 1e-10 * ds_max:
+                break
+            continue
+        x, m, tr, it, res = got
+        xs.append(x)
+        ms.append(m)
+        res_list.append(res)
+        if events_of:
+            evs.append(events_of(x[:d] * wy, x[d] * wp))
+        fp = _fp(ev, x[:d], x[d], 1e-6 * pscale)
+        t = _tangent(m, fp, t)
+        if it <= 4:
+            ds = min(ds * 1.5, ds_max)
+        elif it > 8:
+            ds *= 0.6
+        if (x[d] - q1) * direction >= 0:
+            reached = True
+            break
+    xs = np.array(xs)
+    mus = np.array([sorted_multipliers(mm) for mm in ms])
+    br = Branch(parameter=xs[:, d] * wp, points=xs[:, :d] * wy, multipliers=mus,
+                stable=np.max(np.abs(mus), axis=1) < 1.0, residual=np.array(res_list),
+                events=evs, name=name, reached=reached)  # fmt: skip
+    found = _detect(ev, br, xs, tol, max_iter, pscale, locate_tol)
+    for b in found:  # back to the caller's units
+        b["parameter"] *= wp
+        b["point"] = [float(v) for v in np.asarray(b["point"]) * wy]
+    br.bifurcations = found
+    return br
+
+
+def _locate(evaluate, kind, xa, xb, fa, fb, tol, max_iter, pscale, locate_tol):
+    """The zero of a test function between branch points ``xa`` and ``xb`` (where it changes
+    sign): regula falsi (Illinois) on the chord ``xa + s (xb - xa)``, each trial point put back
+    on the branch by Newton within the hyperplane through it normal to the chord (so folds,
+    where the parameter turns, are found as well as crossings)."""
+    d = xa.size - 1
+    chord = xb - xa
+    t = chord / np.linalg.norm(chord)
+    lo, hi, f_lo, f_hi = 0.0, 1.0, fa, fb
+    best, side, p_prev = None, 0, np.inf
+    for _ in range(100):
+        s = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+        if not lo < s < hi:
+            s = 0.5 * (lo + hi)
+        x0 = xa + s * chord
+        got = _correct(evaluate, x0, t, x0, 0.0, tol, max_iter, pscale)
+        if got is None:
+            return best
+        x, m, _, _, _ = got
+        mu = sorted_multipliers(m)
+        f = test_functions(mu)[kind]
+        best = (x[d], x[:d], mu)
+        if f == 0 or not np.isfinite(f):
+            break
+        if np.sign(f) == np.sign(f_lo):
+            lo, f_lo = s, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = s, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        if abs(x[d] - p_prev) <= locate_tol * pscale or (hi - lo) < 1e-14:
+            break
+        p_prev = x[d]
+    return best
+
+
+def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol):
+    out = []
+    tf = [test_functions(mu) for mu in br.multipliers]
+    for i in range(len(xs) - 1):
+        for kind in ("fold", "period-doubling", "torus"):
+            a, b = tf[i][kind], tf[i + 1][kind]
+            if not (np.isfinite(a) and np.isfinite(b)) or np.sign(a) == np.sign(b):
+                continue
+            if kind == "torus" and min(abs(a), abs(b)) < 1e-9:
+                continue  # a conservative system's pair on the circle: no crossing
+            got = _locate(evaluate, kind, xs[i], xs[i + 1], a, b, tol, max_iter, pscale, locate_tol)
+            if got is None:
+                continue
+            p, y, mu = got
+            out.append({"kind": kind, "parameter": float(p), "point": [float(v) for v in y],
+                        "multipliers": [[float(z.real), float(z.imag)] for z in mu],
+                        "between_points": [i, i + 1]})  # fmt: skip
+        if br.events and br.events[i] != br.events[i + 1]:
+            out.append({"kind": "grazing", "parameter": float(0.5 * (xs[i, -1] + xs[i + 1, -1])),
+                        "point": [float(v) for v in xs[i + 1, :-1]],
+                        "multipliers": [[float(z.real), float(z.imag)] for z in br.multipliers[i + 1]],
+                        "between_points": [i, i + 1],
+                        "events_before": br.events[i], "events_after": br.events[i + 1]})  # fmt: skip
+    return sorted(out, key=lambda b: (b["between_points"][0], b["parameter"]))
+
+
+def continue_orbit(family: Callable, y0, *, parameter: str = "p", start: float, stop: float,
+                   period, n: int = 1, steps: int = 256, ds: float = 0.01,
+                   ds_max: float = 0.05, tol: float = 1e-11, max_iter: int = 12,
+                   max_points: int = 2000, locate_tol: float = 1e-9) -> Branch:  # fmt: skip
+    """Continue the period-``n`` orbit of ``family(p)`` (a forced ODE system for parameter
+    ``p``) from ``p = start`` to ``stop`` by pseudo-arclength continuation, and locate the
+    folds, period doublings and tori on the way.
+
+    ``period`` is the forcing period, a number or a function of ``p``. ``y0`` is a guess of the
+    orbit's section point at ``start``. ``ds`` and ``ds_max`` are the first and the largest
+    arclength step, in scaled units (a fraction of ``|stop - start|`` when the orbit does not
+    move). Returns a :class:`Branch`.
+    """
+    period_of = period if callable(period) else (lambda p, _T=float(period): _T)
+    _check_shooting(period_of(start), n, steps)
+    span = abs(stop - start)
+    if not span > 0:
+        raise ValueError("start and stop must differ")
+    ds_max = ds_max or 0.05
+    ds = ds or 0.01
+    ev = _ode_evaluator(family, period_of, steps, n)
+    return _continue(ev, y0, float(start), float(stop), ds0=ds, ds_max=ds_max, tol=tol,
+                     max_iter=max_iter, max_points=max_points, events_of=None, name=parameter,
+                     locate_tol=locate_tol)  # fmt: skip
