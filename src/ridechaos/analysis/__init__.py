@@ -6,6 +6,7 @@ from ridechaos.analysis._names import MAP_PARAMETERS, MODES
 
 _B, _C, _L = "ridechaos.analysis._bifurcation", "ridechaos.analysis._classify", "ridechaos.analysis._lyapunov"
 _R, _S, _Y = "ridechaos.analysis._regions", "ridechaos.analysis._spectrum", "ridechaos.analysis._systems"
+_O, _H = "ridechaos.analysis._orbits", "ridechaos.analysis._halfcar_orbits"
 __getattr__, __dir__, _names = lazy(__name__, {
     "ode": _Y, "map": _Y, "stroboscopic": _Y, "ODESystem": _Y, "MapSystem": _Y, "rk4_flow": _Y,
     "lyapunov_spectrum": _L, "largest_lyapunov": _L, "halfcar_spectrum": _L,
@@ -16,6 +17,10 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "regions": _R, "merge_classes": _R,
     "power_spectrum": _S, "zero_one_test": _S, "harmonics": _S,
     "chaos_map": "ridechaos.analysis._maps",
+    "periodic_orbit": _O, "continue_orbit": _O, "bifurcation_test_functions": _O,
+    "Orbit": _O, "Branch": _O,
+    "halfcar_orbits": _H, "halfcar_orbit": _H, "continue_halfcar": _H, "HalfCarMap": _H,
+    "CONTINUATION_PARAMETERS": _H,
 })  # fmt: skip
 
 __all__ = ["MODES", "MAP_PARAMETERS", *_names]

@@ -181,18 +181,20 @@ def _check_shooting(period, n, steps):
 
 # -- test functions -------------------------------------------------------------------------------
 
-def test_functions(mu: np.ndarray) -> dict:
+def bifurcation_test_functions(mu: np.ndarray) -> dict:
     """Real test functions of the multipliers whose sign changes mark the codimension-1
     bifurcations of a map: ``fold`` ``prod(1 - mu)`` (a multiplier through +1),
-    ``period-doubling`` ``prod(1 + mu)`` (through -1), ``torus`` ``|mu_c| - 1`` for the complex
-    pair of largest modulus (a pair through the unit circle; NaN without complex pair, so a
-    neutral saddle, a real pair with product 1, is not taken for a torus)."""
+    ``period-doubling`` ``prod(1 + mu)`` (through -1), ``torus`` ``prod(|mu_c| - 1)`` over the
+    complex pairs (a pair through the unit circle), NaN without a complex pair, so that a
+    neutral saddle (a real pair with product 1) is not taken for a torus. ``n_pairs`` is the
+    number of complex pairs: a torus is only reported between points that have as many (a
+    pair that turns real inside the circle is no crossing)."""
     mu = np.asarray(mu)
     fold = float(np.real(np.prod(1.0 - mu)))
     pd = float(np.real(np.prod(1.0 + mu)))
-    cplx = mu[np.abs(mu.imag) > 1e-9 * np.maximum(1.0, np.abs(mu))]
-    torus = float(np.max(np.abs(cplx)) - 1.0) if cplx.size else np.nan
-    return {"fold": fold, "period-doubling": pd, "torus": torus}
+    upper = mu[mu.imag > 1e-9 * np.maximum(1.0, np.abs(mu))]
+    torus = float(np.prod(np.abs(upper) - 1.0)) if upper.size else np.nan
+    return {"fold": fold, "period-doubling": pd, "torus": torus, "n_pairs": int(upper.size)}
 
 
 # -- continuation ---------------------------------------------------------------------------------
@@ -360,7 +362,7 @@ def _locate(evaluate, kind, xa, xb, fa, fb, tol, max_iter, pscale, locate_tol):
             return best
         x, m, _, _, _ = got
         mu = sorted_multipliers(m)
-        f = test_functions(mu)[kind]
+        f = bifurcation_test_functions(mu)[kind]
         best = (x[d], x[:d], mu)
         if f == 0 or not np.isfinite(f):
             break
@@ -382,14 +384,15 @@ def _locate(evaluate, kind, xa, xb, fa, fb, tol, max_iter, pscale, locate_tol):
 
 def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol):
     out = []
-    tf = [test_functions(mu) for mu in br.multipliers]
+    tf = [bifurcation_test_functions(mu) for mu in br.multipliers]
     for i in range(len(xs) - 1):
         for kind in ("fold", "period-doubling", "torus"):
             a, b = tf[i][kind], tf[i + 1][kind]
             if not (np.isfinite(a) and np.isfinite(b)) or np.sign(a) == np.sign(b):
                 continue
-            if kind == "torus" and min(abs(a), abs(b)) < 1e-9:
-                continue  # a conservative system's pair on the circle: no crossing
+            if kind == "torus" and (min(abs(a), abs(b)) < 1e-9
+                                    or tf[i]["n_pairs"] != tf[i + 1]["n_pairs"]):
+                continue  # a pair held on the circle (conservative), or a pair turned real
             got = _locate(evaluate, kind, xs[i], xs[i + 1], a, b, tol, max_iter, pscale, locate_tol)
             if got is None:
                 continue

@@ -23,6 +23,14 @@ COMMANDS = {
     "map": ("ridechaos.cli._advise", "chaos_map_command",
             "Chaos map: the largest Lyapunov exponent and the motion class over speed x a "
             "parameter."),
+    "orbit": ("ridechaos.cli._orbit", "orbit",
+              "The period-n orbit at one speed by Newton on the stroboscopic map: its section "
+              "point, Floquet multipliers and exponents, stability, and the events of one "
+              "period."),
+    "continue": ("ridechaos.cli._orbit", "continue_command",
+                 "Continue a periodic orbit in speed or in a vehicle or road parameter: stability "
+                 "along the branch, and the folds, period doublings, tori and grazings on it, "
+                 "located."),
     "info": ("ridechaos.cli._info", "info",
              "What made a ridechaos file: kind, version, git revision, time, configuration."),
     "config": ("ridechaos.cli._info", "config",

@@ -1,0 +1,147 @@
+"""Periodic orbits and continuation on known answers, and on the half car."""
+
+import numpy as np
+import pytest
+
+import ridechaos as rc
+from ridechaos import analysis as an
+
+ZETA, OMEGA, FORCING = 0.05, 2 * np.pi, 2 * np.pi * 1.7
+
+
+def _oscillator():
+    return an.ode(lambda t, y: np.array([y[1], -2 * ZETA * OMEGA * y[1] - OMEGA**2 * y[0]
+                                         + np.cos(FORCING * t)]),
+                  jac=lambda t, y: np.array([[0.0, 1.0], [-(OMEGA**2), -2 * ZETA * OMEGA]]))  # fmt: skip
+
+
+def test_linear_forced_oscillator_multipliers_are_exp_of_its_eigenvalues():
+    period = 2 * np.pi / FORCING
+    orb = an.periodic_orbit(_oscillator(), [0.0, 0.0], period=period, steps=2048)
+    assert orb.converged and orb.iterations <= 3 and orb.residual < 1e-14
+    wd = OMEGA * np.sqrt(1 - ZETA**2)
+    exact = np.exp((-ZETA * OMEGA + 1j * wd) * period)
+    np.testing.assert_allclose(np.sort_complex(orb.multipliers),
+                               np.sort_complex([exact, exact.conjugate()]), rtol=0, atol=1e-10)  # fmt: skip
+    np.testing.assert_allclose(orb.floquet_exponents, -ZETA * OMEGA, rtol=1e-9)
+    assert orb.stable and orb.liouville_residual < 1e-8
+    # the orbit is the forced response: amplitude 1 / |omega^2 - w^2 + 2 i zeta omega w|
+    amp = 1 / abs(OMEGA**2 - FORCING**2 + 2j * ZETA * OMEGA * FORCING)
+    sol = [orb.point]
+    assert abs(np.hypot(sol[0][0], sol[0][1] / FORCING) - amp) < 1e-8 * amp
+
+
+def _mathieu(a, q=1.0):
+    return an.ode(lambda t, y: np.array([y[1], -(a - 2 * q * np.cos(2 * t)) * y[0]]),
+                  jac=lambda t, y: np.array([[0.0, 1.0], [-(a - 2 * q * np.cos(2 * t)), 0.0]]))  # fmt: skip
+
+
+def test_mathieu_stability_boundaries_at_q_1():
+    """DLMF 28 / Abramowitz and Stegun table 20.1, q = 1: mu = +1 at a_0 = -0.4551386041 and
+    b_2 = 3.9170247730, mu = -1 at b_1 = -0.1102488170 and a_1 = 1.8591080725."""
+    br = an.continue_orbit(_mathieu, [0.0, 0.0], parameter="a", start=-1.0, stop=4.0,
+                           period=np.pi, steps=256)  # fmt: skip
+    assert br.reached
+    found = [(b["kind"], b["parameter"]) for b in br.bifurcations]
+    want = [("fold", -0.4551386041), ("period-doubling", -0.1102488170),
+            ("period-doubling", 1.8591080725), ("fold", 3.9170247730)]  # fmt: skip
+    assert [k for k, _ in found] == [k for k, _ in want]
+    for (_, got), (_, exp) in zip(found, want, strict=True):
+        assert got == pytest.approx(exp, abs=1e-7)
+    for b in br.bifurcations:  # a multiplier sits on +1 or -1 there
+        mu = np.array(b["multipliers"])[:, 0]
+        target = 1.0 if b["kind"] == "fold" else -1.0
+        assert np.min(np.abs(mu - target)) < 1e-4
+
+
+def test_test_functions_tell_a_torus_from_a_neutral_saddle():
+    torus = an.bifurcation_test_functions(np.array([1.01 * np.exp(0.3j), 1.01 * np.exp(-0.3j), 0.5]))
+    assert torus["torus"] == pytest.approx(0.01)
+    saddle = an.bifurcation_test_functions(np.array([2.0, 0.5, 0.3]))  # product 1, but real
+    assert np.isnan(saddle["torus"])
+    assert an.bifurcation_test_functions(np.array([1.0 + 1e-3, 0.5]))["fold"] < 0
+    assert an.bifurcation_test_functions(np.array([-1.0 - 1e-3, 0.5]))["period-doubling"] < 0
+
+
+def test_bad_shooting_arguments():
+    with pytest.raises(ValueError, match="period must be"):
+        an.periodic_orbit(_oscillator(), [0, 0], period=-1.0)
+    with pytest.raises(ValueError, match="n must be"):
+        an.periodic_orbit(_oscillator(), [0, 0], period=1.0, n=0)
+
+
+# -- the half car -------------------------------------------------------------------------------
+
+def test_halfcar_jacobian_is_the_derivative_of_the_accelerations():
+    from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.integrate._reference import _rhs
+    from ridechaos.integrate._tangent import jacobian_rows
+
+    rng = np.random.default_rng(3)
+    for law in rc.FORCE_LAWS:
+        veh = rc.Vehicle(force_law=law, c_f2u=800.0, c_r2d=200.0)
+        gains = rng.normal(0, 500, size=(2, 8))
+        p, fast, act = _pack_vehicles(veh, 1, rc.ActiveForces(gains))
+        pt = np.ascontiguousarray(p.T)
+        for _ in range(100):
+            y = rng.normal(0, [0.02, 0.3, 0.05, 0.3, 0.01, 0.5, 0.01, 0.5])
+            road = (0.002, 0.1, -0.001, -0.2)
+            jr = np.empty((4, 8))
+            jacobian_rows(pt, 0, fast, act, y, *road, jr)
+            fd = np.empty((4, 8))
+            for i in range(8):
+                e = np.zeros(8)
+                e[i] = 1e-7
+                fd[:, i] = (_rhs(pt, fast, act, y + e, *road)
+                            - _rhs(pt, fast, act, y - e, *road))[[1, 3, 5, 7]] / 2e-7  # fmt: skip
+            np.testing.assert_allclose(jr, fd, rtol=1e-5, atol=1e-4 * np.max(np.abs(fd)))
+
+
+def test_halfcar_orbits_batched_equal_one_at_a_time_and_match_the_sweep():
+    speeds = rc.kmh_to_ms(np.array([30.0, 54.2, 80.0, 100.0]))
+    ds = an.halfcar_orbits(speeds)
+    assert ds["converged"].all() and ds["stable"].all()
+    assert int(ds["iterations"].max()) <= 5
+    for i, v in enumerate(speeds):
+        one = an.halfcar_orbits([v])
+        np.testing.assert_allclose(one["point"].values[0], ds["point"].values[i], rtol=0,
+                                   atol=1e-13)  # fmt: skip
+    # the sections of a 60 s run from rest sit on the orbit, up to the transient's remainder
+    sec = rc.strobe_sweep(speeds, numerics=rc.Numerics(periods=2))["section"].values[:, -1]
+    scale = np.max(np.abs(ds["point"].values), axis=0)
+    assert np.max(np.abs(sec - ds["point"].values) / scale) < 1e-4
+    # Floquet exponent = the slowest decay rate = the Lyapunov exponent of docs/analysis.md
+    rate = min(m["damping_ratio"] * 2 * np.pi * m["frequency_hz"]
+               for m in rc.integrate.modes(rc.Vehicle()))  # fmt: skip
+    np.testing.assert_allclose(ds["floquet_exponent"].values, -rate, rtol=0.02)
+    assert np.all(ds["liouville_residual"].values < 1e-6)
+
+
+def test_floquet_and_lyapunov_exponents_agree_on_the_half_car():
+    speeds = rc.kmh_to_ms(np.array([40.0, 70.0]))
+    orb = an.halfcar_orbits(speeds)
+    sweep = an.constant_sweep(speeds)
+    lle, unc = sweep["lle"].values, sweep["lle_uncertainty"].values
+    assert np.all(np.abs(orb["floquet_exponent"].values - lle) <= 3 * unc + 0.01)
+
+
+def test_halfcar_branch_has_no_bifurcation_on_the_papers_humps():
+    br = an.continue_halfcar("speed", rc.kmh_to_ms(30.0), rc.kmh_to_ms(100.0))
+    assert br.reached and np.all(br.stable)
+    assert br.max_modulus().max() < 0.995
+    assert [b for b in br.bifurcations if b["kind"] != "grazing"] == []
+
+
+def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_hop():
+    """At 29.5 km/h the period-1 orbit is stable up to 43.6 mm humps; there a complex pair of
+    multipliers leaves the unit circle (Neimark-Sacker): the way into the quasi-periodic /
+    chaotic tongue of docs/comfort.md. The tyres start to leave the road before that (grazing)."""
+    br = an.continue_halfcar("hump-height", 0.01, 0.08, speed=rc.kmh_to_ms(29.5))
+    kinds = [b["kind"] for b in br.bifurcations]
+    assert "torus" in kinds and "grazing" in kinds
+    torus = next(b for b in br.bifurcations if b["kind"] == "torus")
+    assert 0.04 < torus["parameter"] < 0.047
+    first_grazing = next(b for b in br.bifurcations if b["kind"] == "grazing")
+    assert first_grazing["parameter"] < torus["parameter"]
+    mu = np.array(torus["multipliers"])
+    assert abs(abs(complex(*mu[0])) - 1) < 1e-6 and abs(mu[0][1]) > 1e-3

@@ -1,0 +1,56 @@
+"""``ridechaos orbit`` and ``ridechaos continue``."""
+
+import json
+
+import numpy as np
+import pytest
+
+from ridechaos.cli import main
+from ridechaos.cli._orbit import PARAMETERS
+
+
+def test_cli_parameters_are_the_libraries():
+    from ridechaos.analysis import CONTINUATION_PARAMETERS
+
+    assert set(PARAMETERS) == set(CONTINUATION_PARAMETERS)
+
+
+def test_orbit_json(capsys):
+    assert main(["orbit", "--speed", "54.2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["converged"] and out["stable"] and out["newton_iterations"] <= 5
+    mu = np.array(out["multipliers"])
+    assert mu.shape == (8, 2) and np.hypot(*mu.T).max() == pytest.approx(out["max_modulus"])
+    assert set(out["point"]) == {"x_b", "dx_b", "theta", "dtheta", "x_f", "dx_f", "x_r", "dx_r"}
+    assert out["events"]["damper_switch_front"] == 2
+    assert max(out["floquet_exponents"]) == pytest.approx(-0.213, abs=0.005)
+
+
+def test_continue_writes_branch_bifurcations_and_figure(tmp_path, capsys):
+    out = tmp_path / "c"
+    assert main(["continue", "--parameter", "hump-height", "--from", "0.03", "--to", "0.05",
+                 "--speed", "29.5", "--out", str(out), "--json"]) == 0  # fmt: skip
+    summary = json.loads(capsys.readouterr().out)
+    kinds = [b["kind"] for b in summary["bifurcations"]]
+    assert "torus" in kinds and not summary["stable_everywhere"]
+    for name in ("branch.nc", "bifurcations.json", "branch.png", "branch.svg"):
+        assert (out / name).stat().st_size > 500
+    from ridechaos.io import load_dataset
+
+    ds = load_dataset(out / "branch.nc")
+    assert ds.sizes["point_index"] == summary["points"]
+    assert json.loads((out / "bifurcations.json").read_text()) == summary["bifurcations"]
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["orbit", "--speed", "-3"], "must be a speed > 0"),
+    (["orbit", "--speed", "50", "--humps", "5"], "endless hump field"),
+    (["continue", "--parameter", "hump-height", "--from", "0.01", "--to", "0.02"],
+     "must be a speed > 0"),
+    (["continue", "--parameter", "speed", "--from", "40", "--to", "40"], "two different"),
+    (["continue", "--parameter", "mass", "--from", "1", "--to", "2"], "Invalid value"),
+])  # fmt: skip
+def test_bad_input_exit_2(argv, words, capsys, tmp_path):
+    assert main([*argv, "--out", str(tmp_path)] if argv[0] == "continue" else argv) == 2
+    err = capsys.readouterr().err
+    assert words in err and len(err.strip().splitlines()) == 1
