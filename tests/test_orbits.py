@@ -145,3 +145,34 @@ def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_
     assert first_grazing["parameter"] < torus["parameter"]
     mu = np.array(torus["multipliers"])
     assert abs(abs(complex(*mu[0])) - 1) < 1e-6 and abs(mu[0][1]) > 1e-3
+
+
+def _asymmetric_damper(switches):
+    w, forcing, zeta = 2 * np.pi, 2 * np.pi * 1.3, 0.1
+
+    def c(v):
+        return 2 * zeta * w * (1.6 if v > 0 else 0.4)  # rebound 4x compression
+
+    return an.ode(lambda t, y: np.array([y[1], -c(y[1]) * y[1] - w**2 * y[0] + np.cos(forcing * t)]),
+                  jac=lambda t, y: np.array([[0.0, 1.0], [-(w**2), -c(y[1])]]),
+                  switches=(lambda t, y: np.array([y[1]])) if switches else None), 1 / 1.3  # fmt: skip
+
+
+def test_asymmetric_damper_multipliers_converge_at_fourth_order_with_split_steps():
+    """The damper's kink (continuous force, jumping derivative) is a switching surface: with the
+    steps split there the multipliers converge at 4th order; without, they do not converge at
+    all in this range (the tangent of a step that straddles the kink mixes both sides)."""
+    sys_split, period = _asymmetric_damper(True)
+    ref = np.sort_complex(an.periodic_orbit(sys_split, [0, 0], period=period, steps=1024).multipliers)
+    # an independent reference (DOP853 with event location, variational equations): 0.05193747 +- 0.6142936 i
+    np.testing.assert_allclose(ref, np.sort_complex([0.05193747 + 0.6142936j, 0.05193747 - 0.6142936j]),
+                               atol=2e-8)  # fmt: skip
+    ns = np.array([16, 32, 64, 128])
+    errs = [np.max(np.abs(np.sort_complex(an.periodic_orbit(sys_split, [0, 0], period=period,
+                                                          steps=int(n)).multipliers) - ref))
+            for n in ns]  # fmt: skip
+    order = -np.polyfit(np.log(ns), np.log(errs), 1)[0]
+    assert order > 3.7, (errs, order)
+    sys_plain, _ = _asymmetric_damper(False)
+    plain = np.sort_complex(an.periodic_orbit(sys_plain, [0, 0], period=period, steps=128).multipliers)
+    assert np.max(np.abs(plain - ref)) > 100 * errs[-1]

@@ -26,37 +26,107 @@ KINDS = ("fold", "period-doubling", "torus", "grazing")
 
 # -- the RK4 map and its derivative for a generic ODE ------------------------------------------
 
+def _rk4(system, t, y, m, h, at_switch_start=False, at_switch_end=False):
+    """One RK4 step of length ``h`` with the derivative of the step applied to ``m`` (None: no
+    tangent) and the stages' quadrature of ``tr J``.
+
+    At a switching point the Jacobian is one-sided. A sub-step that starts (or ends) on a
+    switch takes its first (last) stage's Jacobian a hair inside the sub-step, ``1e-9 h`` along
+    the flow, so it sees its own side of the kink (the rounding of the located state could put
+    it on either)."""
+    k1 = system.rhs(t, y)
+    y2 = y + 0.5 * h * k1
+    k2 = system.rhs(t + 0.5 * h, y2)
+    y3 = y + 0.5 * h * k2
+    k3 = system.rhs(t + 0.5 * h, y3)
+    y4 = y + h * k3
+    k4 = system.rhs(t + h, y4)
+    y_new = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    if m is None:
+        return y_new, None, 0.0
+    eps = 1e-9 * h
+    j1 = (system.jacobian(t + eps, y + eps * k1) if at_switch_start
+          else system.jacobian(t, y))  # fmt: skip
+    dk1 = j1 @ m
+    j2 = system.jacobian(t + 0.5 * h, y2)
+    dk2 = j2 @ (m + 0.5 * h * dk1)
+    j3 = system.jacobian(t + 0.5 * h, y3)
+    dk3 = j3 @ (m + 0.5 * h * dk2)
+    j4 = (system.jacobian(t + h - eps, y4 - eps * k4) if at_switch_end
+          else system.jacobian(t + h, y4))  # fmt: skip
+    dk4 = j4 @ (m + h * dk3)
+    m_new = m + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4)
+    tr = h / 6.0 * (np.trace(j1) + 2 * np.trace(j2) + 2 * np.trace(j3) + np.trace(j4))
+    return y_new, m_new, tr
+
+
+def _switch_fraction(system, t, y, h, g0, g1, k):
+    """The fraction ``theta`` of the step at which switching function ``k`` crosses zero, by
+    the Illinois method on RK4 sub-steps of length ``theta h`` (to 1e-14)."""
+    lo, hi, f_lo, f_hi, side = 0.0, 1.0, g0[k], g1[k], 0
+    th = 0.5
+    for _ in range(80):
+        th = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not lo < th < hi:
+            th = 0.5 * (lo + hi)
+        f = np.asarray(system.switches(t + th * h, _rk4(system, t, y, None, th * h)[0]))[k]
+        if f == 0 or hi - lo < 1e-14:
+            break
+        if np.sign(f) == np.sign(f_lo):
+            lo, f_lo = th, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = th, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+    return th
+
+
+def _step_split(system, t, y, m, h, max_splits=8):
+    """One RK4 step, split at the instants a switching function changes sign (so each sub-step
+    integrates a smooth field). The vector field is continuous at a switch, so the composed
+    derivative needs no saltation matrix. Returns ``(y, m, tr J quadrature, switches)``."""
+    tr = 0.0
+    n_sw = 0
+    remaining = h
+    for _ in range(max_splits):
+        y1, m1, d_tr = _rk4(system, t, y, m, remaining, at_switch_start=n_sw > 0)
+        if system.switches is None:
+            return y1, m1, tr + d_tr, n_sw
+        g0 = np.atleast_1d(np.asarray(system.switches(t, y), dtype=float))
+        g1 = np.atleast_1d(np.asarray(system.switches(t + remaining, y1), dtype=float))
+        changed = np.nonzero((np.sign(g0) != np.sign(g1)) & (g0 != 0))[0]
+        if changed.size == 0:
+            return y1, m1, tr + d_tr, n_sw
+        theta = min(_switch_fraction(system, t, y, remaining, g0, g1, k) for k in changed)
+        hs = theta * remaining
+        y, m, d_tr = _rk4(system, t, y, m, hs, at_switch_start=n_sw > 0, at_switch_end=True)
+        tr += d_tr
+        t += hs
+        remaining -= hs
+        n_sw += 1
+        if remaining <= 1e-15 * h:
+            return y, m, tr, n_sw
+    y1, m1, d_tr = _rk4(system, t, y, m, remaining, at_switch_start=n_sw > 0)
+    return y1, m1, tr + d_tr, n_sw
+
+
 def rk4_map_with_tangent(system: ODESystem, y, t0: float, period: float, steps: int,
                          n: int = 1):  # fmt: skip
     """``(y(t0 + n T), M, int tr J dt)``: ``n * steps`` RK4 steps and the exact derivative of
     that discrete map, ``M = d y_end / d y0`` (from the system's Jacobian at every stage; with
-    no analytic Jacobian, central differences make ``M`` approximate)."""
+    no analytic Jacobian, central differences make ``M`` approximate). Steps are split where
+    one of the system's ``switches`` changes sign."""
     y = np.array(y, dtype=float)
-    d = y.size
-    m = np.eye(d)
+    m = np.eye(y.size)
     h = period / steps
-    t = t0
     tr = 0.0
-    for _ in range(n * steps):
-        k1 = system.rhs(t, y)
-        j1 = system.jacobian(t, y)
-        dk1 = j1 @ m
-        y2 = y + 0.5 * h * k1
-        k2 = system.rhs(t + 0.5 * h, y2)
-        j2 = system.jacobian(t + 0.5 * h, y2)
-        dk2 = j2 @ (m + 0.5 * h * dk1)
-        y3 = y + 0.5 * h * k2
-        k3 = system.rhs(t + 0.5 * h, y3)
-        j3 = system.jacobian(t + 0.5 * h, y3)
-        dk3 = j3 @ (m + 0.5 * h * dk2)
-        y4 = y + h * k3
-        k4 = system.rhs(t + h, y4)
-        j4 = system.jacobian(t + h, y4)
-        dk4 = j4 @ (m + h * dk3)
-        y = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        m = m + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4)
-        tr += h / 6.0 * (np.trace(j1) + 2 * np.trace(j2) + 2 * np.trace(j3) + np.trace(j4))
-        t += h
+    for i in range(n * steps):
+        y, m, d_tr, _ = _step_split(system, t0 + i * h, y, m, h)
+        tr += d_tr
     return y, m, tr
 
 

@@ -27,10 +27,13 @@ def _fd_jacobian(func, y, eps=1e-7):
 
 @dataclass(frozen=True)
 class ODESystem:
-    """``dy/dt = f(t, y)``; ``jac(t, y)`` optional (else central differences)."""
+    """``dy/dt = f(t, y)``; ``jac(t, y)`` optional (else central differences); ``switches(t, y)``
+    optional: an array of functions whose zeros are where ``f`` has a kink (continuous, but its
+    derivative jumps), at which the periodic-orbit tools split their steps."""
 
     f: Callable
     jac: Callable | None = None
+    switches: Callable | None = None
     kind = "ode"
 
     def rhs(self, t, y):
@@ -59,7 +62,8 @@ class MapSystem:
         return _fd_jacobian(lambda z: np.atleast_1d(self.g(z)), np.atleast_1d(y))
 
 
-def ode(f: Callable, *, jac: Callable | None = None) -> ODESystem:
+def ode(f: Callable, *, jac: Callable | None = None,
+        switches: Callable | None = None) -> ODESystem:  # fmt: skip
     """An ODE system ``dy/dt = f(t, y)`` (non-autonomous allowed).
 
     Parameters
@@ -68,8 +72,13 @@ def ode(f: Callable, *, jac: Callable | None = None) -> ODESystem:
         Plain Python or Numba.
     jac : callable ``jac(t, y) -> array, shape (n, n)``, optional
         The Jacobian ``df/dy``; central differences when omitted.
+    switches : callable ``switches(t, y) -> array``, optional
+        Switching functions: where one changes sign, ``f`` is continuous but not smooth (a
+        damper's direction, a contact opening). :func:`periodic_orbit` and
+        :func:`continue_orbit` split their RK4 steps at those instants, which keeps the
+        multipliers 4th-order accurate.
     """
-    return ODESystem(f, jac)
+    return ODESystem(f, jac, switches)
 
 
 def map(g: Callable, *, jac: Callable | None = None) -> MapSystem:  # noqa: A001 - public name
