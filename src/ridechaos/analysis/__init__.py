@@ -20,7 +20,7 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "periodic_orbit": _O, "continue_orbit": _O, "bifurcation_test_functions": _O,
     "Orbit": _O, "Branch": _O,
     "halfcar_orbits": _H, "halfcar_orbit": _H, "continue_halfcar": _H, "HalfCarMap": _H,
-    "CONTINUATION_PARAMETERS": _H,
+    "CONTINUATION_PARAMETERS": _H, "stability_boundary": _H,
 })  # fmt: skip
 
 __all__ = ["MODES", "MAP_PARAMETERS", *_names]

@@ -21,7 +21,7 @@ from ridechaos.analysis._orbits import (
     sorted_multipliers,
 )
 from ridechaos.integrate import Numerics
-from ridechaos.integrate._api import _pack_vehicles, configuration
+from ridechaos.integrate._api import _pack_vehicles, configuration, threads_for
 from ridechaos.integrate._tangent import orbit_kernel
 from ridechaos.model import STATE_NAMES, Vehicle
 from ridechaos.road import HumpField
@@ -87,9 +87,10 @@ class HalfCarMap:
         out_tr = np.empty(m)
         out_ev = np.empty((m, 4), dtype=np.int64)
         status = np.empty(m, dtype=np.int8)
-        orbit_kernel(y, v, p, fast, act, t["frac"], t["zf"], t["sf"], t["zr"], t["sr"],
-                     t["foff"], t["roff"], t["ds"], self.n_base, self.n, out_y, out_m, out_tr,
-                     out_ev, status)  # fmt: skip
+        with threads_for(m):  # waking the thread pool for one orbit costs 20x the orbit
+            orbit_kernel(y, v, p, fast, act, t["frac"], t["zf"], t["sf"], t["zr"], t["sr"],
+                         t["foff"], t["roff"], t["ds"], self.n_base, self.n, out_y, out_m,
+                         out_tr, out_ev, status)  # fmt: skip
         return out_y, out_m, out_tr, out_ev, status
 
     def period(self, speed: float) -> float:
@@ -258,3 +259,51 @@ def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle
                    max_points=max_points, events_of=events_of, name=parameter,
                    locate_tol=1e-9)  # fmt: skip
     return br
+
+
+def stability_boundary(speeds, parameter: str, start: float, stop: float,
+                       vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
+                       numerics: Numerics = Numerics(), n: int = 1,
+                       progress=None) -> xr.Dataset:  # fmt: skip
+    """Where the period-``n`` orbit first loses stability as ``parameter`` goes from ``start``
+    to ``stop``, at each of ``speeds`` (m/s): one continuation per speed. Also where a tyre
+    first leaves the road on the orbit (the first grazing).
+
+    Returns ``loss_value`` and ``loss_kind`` (fold, period-doubling or torus; NaN / "" when the
+    orbit stays stable), ``grazing_value`` (speed), and ``reached_end``.
+    """
+    if parameter == "speed":
+        raise ValueError("a stability boundary over speed needs another parameter")
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    loss = np.full(v.size, np.nan)
+    kind = np.full(v.size, "", dtype=object)
+    graz = np.full(v.size, np.nan)
+    reached = np.zeros(v.size, dtype=bool)
+    for i, vi in enumerate(v):
+        try:
+            br = continue_halfcar(parameter, start, stop, vehicle, road, numerics, speed=vi, n=n)
+        except ValueError:
+            continue
+        reached[i] = br.reached
+        for b in br.bifurcations:
+            if b["kind"] == "grazing" and np.isnan(graz[i]):
+                graz[i] = b["parameter"]
+            if b["kind"] != "grazing" and np.isnan(loss[i]):
+                j = b["between_points"][0]
+                if br.stable[j] and not br.stable[b["between_points"][1]]:
+                    loss[i], kind[i] = b["parameter"], b["kind"]
+        if progress:
+            progress(i + 1, v.size)
+    from ridechaos.units import ms_to_kmh
+
+    return xr.Dataset(
+        {"loss_value": ("boundary_speed", loss, {"long_name": f"{parameter} where the orbit "
+                                                 "loses stability"}),
+         "loss_kind": ("boundary_speed", kind.astype(str)),
+         "grazing_value": ("boundary_speed", graz, {"long_name": f"{parameter} where a tyre "
+                                                     "first leaves the road on the orbit"}),
+         "reached_end": ("boundary_speed", reached)},
+        coords={"boundary_speed": ("boundary_speed", v, {"units": "m/s"}),
+                "boundary_speed_kmh": ("boundary_speed", ms_to_kmh(v), {"units": "km/h"})},
+        attrs={"boundary_parameter": parameter, "n": int(n)},
+    )  # fmt: skip

@@ -118,10 +118,13 @@ def _values(text: str) -> np.ndarray:
 @click.option("--step", type=float, default=1.0, show_default=True, help="[km/h]")
 @click.option("--out", type=click.Path(file_okay=False), default="ridechaos-out/map",
               show_default=True, help="folder for map.nc and map.{png,svg}")
+@click.option("--boundary-step", type=float, default=None,
+              help="also continue the period-1 orbit in the parameter every this many km/h and "
+                   "draw where it loses stability (and where a tyre first leaves the road)")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 @with_model
 def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v_to, step, out,
-                      quiet):  # fmt: skip
+                      boundary_step, quiet):  # fmt: skip
     """Chaos map: the largest Lyapunov exponent and the motion class over speed x a parameter."""
     from ridechaos.analysis import chaos_map
     from ridechaos.io import save_dataset
@@ -139,6 +142,15 @@ def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v
     ds = chaos_map(kmh_to_ms(speeds), parameter, values, vehicle, road, numerics, progress=bar)
     if "speed_kmh" in ds.coords:
         ds = exact_kmh(ds, speeds)
+    if boundary_step is not None:
+        from ridechaos.analysis import stability_boundary
+
+        b_speeds = kmh_grid(v_from, v_to, boundary_step)
+        bar = Progress("stability boundary (continuation)", len(b_speeds), not quiet)
+        bnd = stability_boundary(kmh_to_ms(b_speeds), parameter, float(values.min()),
+                                 float(values.max()), vehicle, road, numerics, progress=bar)  # fmt: skip
+        bar.close()
+        ds = ds.merge(bnd.assign_coords(boundary_speed_kmh=("boundary_speed", b_speeds)))
     bar.close()
     folder = Path(out)
     paths = [save_dataset(ds, folder / "map.nc")]

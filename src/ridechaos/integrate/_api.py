@@ -5,6 +5,7 @@ All speeds here are SI (m/s); km/h lives at the edges (:mod:`ridechaos.units`).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 
@@ -14,12 +15,27 @@ import xarray as xr
 from ridechaos._version import __version__
 from ridechaos.integrate._numerics import Numerics, Status
 from ridechaos.integrate._path import integrate_one, pass_kernel
-from ridechaos.integrate._strobe import strobe_kernel
+from ridechaos.integrate._strobe import W, strobe_kernel
 from ridechaos.model import STATE_NAMES, STATE_UNITS, ActiveForces, Vehicle
 from ridechaos.model._layout import POW_FAST
 from ridechaos.road import HumpField
 from ridechaos.speed import ConstantSpeed, SpeedProfile
 from ridechaos.units import ms_to_kmh
+
+
+@contextlib.contextmanager
+def threads_for(n_tasks: int):
+    """Run a parallel kernel on at most ``n_tasks`` threads: waking the pool for a single block
+    of work costs far more than the work (measured: 8 ms against 0.35 ms for one orbit)."""
+    import numba
+
+    threads = numba.get_num_threads()
+    if 0 < n_tasks < threads:
+        numba.set_num_threads(n_tasks)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(threads)
 
 
 def configuration(vehicle, road, numerics, active=None, **extra) -> dict:
@@ -153,10 +169,12 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
     final = np.full((m, 8), np.nan)
     status = np.zeros(m, dtype=np.int8)
     stretch = np.full((m, numerics.periods), np.nan)
-    strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
-                  tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
-                  bool(lyapunov), SHADOW_SCALE, SHADOW_D0, section, final, status,
-                  stretch)  # fmt: skip
+    per_block = W // 2 if lyapunov else W
+    with threads_for(-(-m // per_block)):
+        strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
+                      tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
+                      bool(lyapunov), SHADOW_SCALE, SHADOW_D0, section, final, status,
+                      stretch)  # fmt: skip
     return section, final, status, n0, stretch
 
 
@@ -270,9 +288,10 @@ def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
     final = np.full((1, 8), np.nan)
     status = np.zeros(1, dtype=np.int8)
     tol = 1e-9 * road.period / numerics.steps_per_period
-    pass_kernel(y, p, fast, act, road.pack(), vehicle.wheelbase, float(road.start), xb, cv,
-                cs, profile.duration, dt, tol, sec_t, sec_v, sec_y, n_sec, final,
-                status, 0)  # fmt: skip
+    with threads_for(1):
+        pass_kernel(y, p, fast, act, road.pack(), vehicle.wheelbase, float(road.start), xb,
+                    cv, cs, profile.duration, dt, tol, sec_t, sec_v, sec_y, n_sec, final,
+                    status, 0)  # fmt: skip
     n = int(n_sec[0])
     cfg = configuration(vehicle, road, numerics, active, profile=profile.to_dict())
     attrs = _attrs(cfg, "variable-speed pass")

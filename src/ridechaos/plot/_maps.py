@@ -37,6 +37,20 @@ def plot_chaos_map(ds, title: str | None = None):
     ax[1].legend(handles=[Patch(color=CLASS_COLORS[c], label=c) for c in present], fontsize=8,
                  loc="upper right")  # fmt: skip
     name = ds["value"].attrs.get("long_name", "parameter")
+    if "loss_value" in ds:  # the continuation's stability boundary, over both panels
+        bs = ds["boundary_speed_kmh"].values
+        styles = {"torus": ("o", "k"), "period-doubling": ("^", "k"), "fold": ("s", "k")}
+        for a in ax:
+            a.plot(bs, ds["grazing_value"].values * scale, ":", color="0.25", lw=1.2,
+                   label="a tyre leaves the road (grazing)")  # fmt: skip
+            a.plot(bs, ds["loss_value"].values * scale, "-", color="k", lw=1.4,
+                   label="period-1 orbit loses stability")  # fmt: skip
+            for k, (marker, color) in styles.items():
+                sel = ds["loss_kind"].values == k
+                if sel.any():
+                    a.plot(bs[sel], ds["loss_value"].values[sel] * scale, marker, color=color,
+                           ms=3.5, label=k)  # fmt: skip
+        ax[0].legend(loc="upper left", fontsize=7)
     for a in ax:
         a.set_xlabel("speed [km/h]")
     ax[0].set_ylabel(f"{name} [{unit_shown}]")
