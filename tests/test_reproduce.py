@@ -17,7 +17,7 @@ FIGURES = ["fig08_constant_bifurcation", "fig08_constant_bifurcation_short_trans
            "fig13_decelerate_theta", "fig14_decelerate_theta", "fig15_decelerate_theta",
            "fig16_decelerate_theta", "fig17_accelerate_pass", "fig17_accelerate_quasistatic",
            "fig18_accelerate_theta", "fig19_accelerate_theta", "fig20_accelerate_theta"]  # fmt: skip
-DATA = ["constant.nc", "constant_short_transient.nc", "decelerate_pass.nc",
+DATA = ["constant.nc", "constant_short_transient.nc", "orbits.nc", "decelerate_pass.nc",
         "decelerate_quasistatic.nc", "accelerate_pass.nc", "accelerate_quasistatic.nc"]
 
 
@@ -60,6 +60,10 @@ def test_claims_table_holds_every_claim_of_the_paper(run):
     verdicts = [(r["claim"].split()[0], r["verdict"]) for r in rows]
     assert sorted(v for _, v in verdicts) == ["agrees"] * 2 + ["differs"] * 8
     assert all((m == "periodic") == (v == "agrees") for m, v in verdicts)
+    # the orbits' evidence beside each claim: certified stable, no bifurcation on the branch
+    for r in rows:
+        assert float(r["orbit_max_modulus"]) < 1 and r["orbit_all_stable"] == "True"
+        assert r["nearest_bifurcation_kmh"] == ""
 
 
 def test_regions_and_sensitivity_tables(run):

@@ -50,3 +50,10 @@ def _headline(res):
         yield f"{name:10s} {regs}"
         for c in case["claims"]:
             yield f"           paper: {c['claim']:38s} -> {c['verdict']}"
+    orb = res.get("orbits")
+    if orb:
+        bifs = ", ".join(f"{b['kind']} at {b['speed_kmh']:.3f} km/h" for b in orb["bifurcations"]
+                         if b["kind"] != "grazing") or "none"  # fmt: skip
+        yield (f"orbits     {orb['stable']} of {orb['speeds']} speeds certified stable period-1 "
+               f"(largest |mu| {orb['max_modulus']:.4f}); bifurcations on the 30-100 km/h "
+               f"branch: {bifs}")  # fmt: skip

@@ -61,9 +61,15 @@ def _blocks(res: dict, command: str) -> list[tuple]:
                       "sweep with classes"))  # fmt: skip
         b.append(("h3", "The paper's claims and what this run finds"))
         b.append(("table", ["paper's claim", "verdict", "match", "found (default transient)",
-                            "found (short transient)"],
+                            "found (short transient)", "orbits: largest multiplier modulus",
+                            "nearest bifurcation [km/h]"],
                   [[c["claim"], c["verdict"], _fmt(c["match"]), _found(c["found"]),
-                    _found(c["found_short_transient"])] for c in case["claims"]]))  # fmt: skip
+                    _found(c["found_short_transient"]),
+                    _fmt(c.get("orbit_max_modulus"), 4) + (
+                        " (all stable)" if c.get("orbit_all_stable") else ""),
+                    "none on the branch" if c.get("nearest_bifurcation_kmh") is None
+                    else _fmt(c["nearest_bifurcation_kmh"], 4)]
+                   for c in case["claims"]]))  # fmt: skip
         b.append(("h3", "Regions and critical speeds (this run)"))
         b.append(("table", ["class", "from [km/h]", "to [km/h]", "speeds", "boundary [km/h]"],
                   [[r["class"], f"{r['from_kmh']:.2f}", f"{r['to_kmh']:.2f}", r["n_speeds"],
@@ -103,6 +109,19 @@ def _summary_lines(res: dict) -> list[str]:
         verdicts = ", ".join(f"{c['claim']}: {c['verdict']}" for c in case["claims"])
         lines.append(f"**{CASES[name]['title']}** ({case['reading']}): {regs}. "
                      f"Paper's claims: {verdicts}.")  # fmt: skip
+    orb = res.get("orbits")
+    if orb:
+        bifs = [b for b in orb["bifurcations"] if b["kind"] != "grazing"]
+        lines.append(
+            f"**Periodic orbits** (Newton on the stroboscopic map, no transient): "
+            f"{orb['stable']} of {orb['speeds']} speeds have a certified stable period-1 orbit; "
+            f"largest multiplier modulus {orb['max_modulus']:.4f}, Floquet exponents "
+            f"{orb['floquet_exponent_range'][0]:.3f} to {orb['floquet_exponent_range'][1]:.3f} "
+            "1/s. Bifurcations on the continued branch over 30-100 km/h: "
+            + (", ".join(f"{b['kind']} at {b['speed_kmh']:.3f} km/h" for b in bifs) or "none")
+            + ("" if orb["branch_reached_100_kmh"] else " (the branch stopped before 100 km/h)")
+            + ". See docs/orbits.md."
+        )  # fmt: skip
     return lines
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ridechaos.analysis import constant_sweep, merge_classes, pass_sweep, regions
+from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
 from ridechaos.integrate import Numerics, simulate_history
 from ridechaos.io import save_dataset
 from ridechaos.io._files import atomic_path, write_text
@@ -139,8 +140,31 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
         speed_rows.append(_speed_row(label, v_kmh, ev, ev_short, figs))
         bar(i + 1, len(case["speeds"]))
     bar.close()
+    # -- periodic orbits: the verdict without a transient ---------------------------------------
+    bar = _stage(progress, f"periodic orbits at {len(grid)} speeds, and the branch", 2)
+    orbits = halfcar_orbits(kmh_to_ms(grid), vehicle, road, numerics)
+    bar(1, 2)
+    try:
+        branch = continue_halfcar("speed", kmh_to_ms(30.0), kmh_to_ms(100.0), vehicle, road,
+                                  numerics)  # fmt: skip
+        bifs = [{**b, "speed_kmh": b["parameter"] * 3.6} for b in branch.bifurcations]
+        branch_ok = bool(branch.reached)
+    except ValueError:
+        bifs, branch_ok = [], False
+    bar(2, 2)
+    bar.close()
+    files.append(save_dataset(orbits, out / "orbits.nc"))
+    res["orbits"] = {"converged": int(orbits["converged"].sum()), "speeds": int(grid.size),
+                     "stable": int(orbits["stable"].sum()),
+                     "max_modulus": float(np.nanmax(orbits["max_modulus"].values)),
+                     "floquet_exponent_range": [float(np.nanmin(orbits["floquet_exponent"])),
+                                                float(np.nanmax(orbits["floquet_exponent"]))],
+                     "branch_reached_100_kmh": branch_ok,
+                     "bifurcations": [{"kind": b["kind"], "speed_kmh": b["speed_kmh"]}
+                                      for b in bifs]}  # fmt: skip
+    evidence = _orbit_evidence(orbits, bifs, branch_ok)
     res["cases"]["constant"] = _case_result("constant", const, const_short, speed_rows,
-                                            "independent sweep (each speed from rest)")
+                                            "independent sweep (each speed from rest)", evidence)
 
     # -- variable speed: true passes and quasi-static sweeps ------------------------------------
     qs_grid = _grid(30.0, 100.0, settings.quasi_static_step)
@@ -182,7 +206,7 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
                                "grid_speed_kmh": float(qs["speed_kmh"].values[j]),
                                "files": [p.name for p in figs]})  # fmt: skip
         res["cases"][name] = _case_result(name, qs, qs_short, speed_rows,
-                                          f"quasi-static continuation {mode}")
+                                          f"quasi-static continuation {mode}", evidence)
         res["cases"][name]["pass_samples"] = int(ds_pass.sizes["sample"])
         res["cases"][name]["pass_status"] = ds_pass.attrs["status"]
 
@@ -219,14 +243,37 @@ def _speed_row(label, v_kmh, ev, ev_short, figs):
             "files": [p.name for p in figs]}  # fmt: skip
 
 
-def _case_result(name, ds, ds_short, speed_rows, reading):
+def _orbit_evidence(orbits, bifs, branch_ok):
+    """For a claim's interval: the largest multiplier modulus of the period-1 orbits there,
+    whether all of them are certified stable, and the distance (km/h) from the interval to the
+    nearest bifurcation on the branch over 30-100 km/h (None: none on the branch)."""
+    kmh = orbits["speed_kmh"].values
+    mod = orbits["max_modulus"].values
+    stable = orbits["stable"].values
+
+    def of(claim):
+        lo, hi = sorted((claim.lo_kmh, claim.hi_kmh))
+        sel = (kmh >= lo - 1e-9) & (kmh <= hi + 1e-9)
+        dist = [0.0 if lo <= b["speed_kmh"] <= hi else min(abs(b["speed_kmh"] - lo),
+                                                             abs(b["speed_kmh"] - hi))
+                for b in bifs if b["kind"] != "grazing"]  # fmt: skip
+        return {"orbit_max_modulus": float(np.nanmax(mod[sel])) if sel.any() else None,
+                "orbit_all_stable": bool(np.all(stable[sel])) if sel.any() else None,
+                "nearest_bifurcation_kmh": min(dist) if dist else None,
+                "branch_complete": branch_ok}  # fmt: skip
+
+    return of
+
+
+def _case_result(name, ds, ds_short, speed_rows, reading, evidence=None):
     speeds, classes = ds["speed_kmh"].values, ds["motion_class"].values
     short_classes = ds_short["motion_class"].values
     rows = []
     for c in claims(name):
         v = verdict(c, speeds, classes)
         vs = verdict(c, speeds, short_classes)
-        rows.append({**v, "found_short_transient": vs["found"], "match_short_transient": vs["match"]})
+        rows.append({**v, "found_short_transient": vs["found"], "match_short_transient": vs["match"],
+                     **(evidence(c) if evidence else {})})
     return {
         "reading": reading,
         "regions": _region_rows(ds),
@@ -276,7 +323,10 @@ def _write_tables(out: Path, res: dict) -> list[Path]:
             claim_rows.append({"case": name, "claim": c["claim"], "verdict": c["verdict"],
                                "match": c["match"], "n_speeds": c["n_speeds"],
                                "found": json.dumps(c["found"]),
-                               "found_short_transient": json.dumps(c["found_short_transient"])})
+                               "found_short_transient": json.dumps(c["found_short_transient"]),
+                               "orbit_max_modulus": c.get("orbit_max_modulus"),
+                               "orbit_all_stable": c.get("orbit_all_stable"),
+                               "nearest_bifurcation_kmh": c.get("nearest_bifurcation_kmh")})
     files.append(_csv(out / "claims.csv", claim_rows, list(claim_rows[0]), csv))
     write_text(out / "claims.json", json.dumps(claim_rows, indent=1))
     files.append(out / "claims.json")
