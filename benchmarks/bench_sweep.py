@@ -55,6 +55,18 @@ def main() -> None:
     print(f"wall time      : {best:.2f} s")
     print(f"ns/step/traj   : {best / steps * 1e9:.2f}  (per speed, shadows included)")
     print(f"status ok      : {int((ds['status'].values == 0).sum())} / {args.speeds}")
+    import tempfile
+    from pathlib import Path
+
+    from ridechaos.io import save_dataset
+
+    with tempfile.TemporaryDirectory() as tmp:
+        raw = sum(v.nbytes for v in ds.variables.values())
+        sizes = []
+        for dtype in ("float64", "float32"):
+            path = save_dataset(ds, Path(tmp) / f"sweep_{dtype}.nc", section_dtype=dtype)
+            sizes.append(f"{dtype} {path.stat().st_size / 1e6:.1f} MB")
+        print(f"file size      : {', '.join(sizes)} (in memory {raw / 1e6:.1f} MB)")
 
 
 if __name__ == "__main__":

@@ -90,7 +90,10 @@ def test_advise_json_agrees_with_sweep(tmp_path, capsys):
     assert advised == in_windows
     for r in advice["speeds"]:
         assert r["advised"] == (not r["reasons"])
-    assert [w["rank"] for w in advice["windows"]] == list(range(1, len(advice["windows"]) + 1))
+    # docs/comfort.md: 35 km/h and up is advised; at 30 km/h the seat passes the a_v limit
+    assert advised == {35.0, 40.0, 45.0, 50.0, 55.0, 60.0}
+    slow = advice["speeds"][0]
+    assert slow["speed_kmh"] == 30.0 and any("a_v" in why for why in slow["reasons"])
 
 
 def test_advice_limits_validate():
