@@ -255,7 +255,7 @@ def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle
         if not np.all(np.isfinite(y0)):
             raise ValueError(f"no period-{n} orbit found at {parameter} = {start:g}")
     br = _continue(evaluate, np.asarray(y0, float), float(start), float(stop),
-                   ds0=ds or 0.01, ds_max=ds_max or 0.2, tol=tol, max_iter=12,
+                   ds0=ds or 0.01, ds_max=ds_max or 0.1, tol=tol, max_iter=12,
                    max_points=max_points, events_of=events_of, name=parameter,
                    locate_tol=1e-9)  # fmt: skip
     return br

@@ -398,6 +398,15 @@ def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, e
             ds *= 0.6
         if (x[d] - q1) * direction >= 0:
             reached = True
+            # end exactly at the stop value: Newton at fixed p from the chord's interpolation
+            xa = xs[-2]
+            w = (q1 - xa[d]) / (x[d] - xa[d]) if x[d] != xa[d] else 1.0
+            ye, me, _, ok_e, res_e, _ = newton(ev, xa[:d] + w * (x[:d] - xa[:d]), q1, tol=tol,
+                                               max_iter=max_iter)  # fmt: skip
+            if ok_e:
+                xs[-1], ms[-1], res_list[-1] = np.concatenate([ye, [q1]]), me, res_e
+                if events_of:
+                    evs[-1] = events_of(ye * wy, q1 * wp)
             break
     xs = np.array(xs)
     mus = np.array([sorted_multipliers(mm) for mm in ms])

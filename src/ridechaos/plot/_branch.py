@@ -46,7 +46,8 @@ def plot_branch(ds, variable: str = "x_b", title: str | None = None):
             for ax in (ax1, ax2):
                 ax.axvline(xb, color=color, lw=0.8, alpha=0.6)
             ax2.plot([xb], [1.0], marker, color=color, label=lab)
-        ax2.legend(loc="best", fontsize=8)
+        if seen:
+            ax2.legend(loc="best", fontsize=8)
     ax1.legend(loc="best", fontsize=8)
     ax1.grid(alpha=0.3)
     ax2.grid(alpha=0.3)
