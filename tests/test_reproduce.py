@@ -12,6 +12,7 @@ from ridechaos.reproduce import CASES
 pytestmark = pytest.mark.slow  # the whole --quick reproduction, about a minute
 
 FIGURES = ["fig08_constant_bifurcation", "fig08_constant_bifurcation_short_transient",
+           "fig08_fixed_step_smear",
            "fig09_constant_x_b_37p50kmh", "fig10_constant_x_b_54p20kmh",
            "fig11_constant_x_b_67p20kmh", "fig12_decelerate_pass", "fig12_decelerate_quasistatic",
            "fig13_decelerate_theta", "fig14_decelerate_theta", "fig15_decelerate_theta",

@@ -122,6 +122,16 @@ def _summary_lines(res: dict) -> list[str]:
             + ("" if orb["branch_reached_100_kmh"] else " (the branch stopped before 100 km/h)")
             + ". See docs/orbits.md."
         )  # fmt: skip
+    for r in res.get("fixed_step_smear", []):
+        lines.append(
+            f"**A fixed step of {r['dt_ms']:g} ms** that does not divide T, with the section "
+            f"taken at the nearest step, smears the period-1 section into an arc "
+            f"{r['width_min']:.1e}-{r['width_max']:.1e} hump heights wide (widest in "
+            f"{r['widest_variable']}; {r['width_at_30_kmh']:.1e} at 30 km/h, "
+            f"{r['width_at_100_kmh']:.1e} at 100 km/h): wider than the section tolerance at "
+            f"{100 * r['share_above_tolerance']:.0f} % of the speeds, but it narrows with speed "
+            "(fig08_fixed_step_smear)."
+        )  # fmt: skip
     return lines
 
 

@@ -163,6 +163,8 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
                      "bifurcations": [{"kind": b["kind"], "speed_kmh": b["speed_kmh"]}
                                       for b in bifs]}  # fmt: skip
     evidence = _orbit_evidence(orbits, bifs, branch_ok)
+    res["fixed_step_smear"], figs = _fixed_step_smear(orbits, road, numerics, out)
+    files += figs
     res["cases"]["constant"] = _case_result("constant", const, const_short, speed_rows,
                                             "independent sweep (each speed from rest)", evidence)
 
@@ -241,6 +243,52 @@ def _speed_row(label, v_kmh, ev, ev_short, figs):
             "lle_uncertainty": ev["lle_uncertainty"], "section_drift": ev["section_drift"],
             "spectrum_max": ev["spectrum"][0], "zero_one_K": ev["zero_one_K"],
             "files": [p.name for p in figs]}  # fmt: skip
+
+
+SMEAR_STEPS = (1e-3, 5e-4, 1e-4)  # s: time steps a fixed-step MATLAB recipe would plausibly use
+
+
+def _fixed_step_smear(orbits, road, numerics, out):
+    """The second artefact a fixed-step recipe invites: a time step ``dt`` that does not divide
+    ``T``, with the section taken at the nearest step, samples the period-1 orbit at
+    ``n T + delta_n`` with ``|delta_n| <= dt / 2`` instead of ``n T``. To first order each
+    displacement's section becomes an arc of width ``dt |x'|`` (the rate at the section, from
+    the orbit). Widths are in the classifier's scales (hump heights; pitch in ``h / wheelbase``)
+    and the largest of the four displacements is reported. Returns table rows and figure files."""
+    from ridechaos.analysis import Thresholds, section_scales
+    from ridechaos.plot._smear import plot_sampling_smear
+
+    kmh = orbits["speed_kmh"].values
+    names = ("x_b", "theta", "x_f", "x_r")
+    rates = np.stack([np.abs(orbits["point"].sel(variable="d" + n).values) for n in names], axis=1)
+    wb = json.loads(orbits.attrs["configuration"])["vehicle"]
+    scales = section_scales(road.h, wb["l_f"] + wb["l_r"])
+    tol = Thresholds().tol
+    widths, rows = {}, []
+    for dt in SMEAR_STEPS:
+        per_var = dt * rates / scales[None, :]
+        w = np.max(per_var, axis=1)
+        widths[dt] = w
+        worst = names[int(np.argmax(np.nanmax(per_var, axis=0)))]
+        rows.append({"dt_ms": dt * 1e3, "width_min": float(np.nanmin(w)),
+                     "width_max": float(np.nanmax(w)), "widest_variable": worst,
+                     "share_above_tolerance": float(np.mean(w > tol)),
+                     "width_at_30_kmh": float(w[np.argmin(np.abs(kmh - 30.0))]),
+                     "width_at_100_kmh": float(w[np.argmin(np.abs(kmh - 100.0))])})  # fmt: skip
+    dt = max(SMEAR_STEPS)
+    pt = orbits["point"].sel(variable="x_f").values
+    vel = orbits["point"].sel(variable="dx_f").values
+    sel = np.arange(0, kmh.size, max(1, kmh.size // 400))
+    vs, xs = [], []
+    for i in sel:
+        period = road.period / orbits["speed"].values[i]
+        n = numerics.first_period(period) + np.arange(numerics.periods)
+        t = n * period
+        delta = np.round(t / dt) * dt - t
+        vs.append(np.full(n.size, kmh[i]))
+        xs.append(pt[i] + vel[i] * delta)
+    fig = plot_sampling_smear(kmh, widths, (np.concatenate(vs), np.concatenate(xs)), tol)
+    return rows, save_figure(fig, out / "fig08_fixed_step_smear", FORMATS)
 
 
 def _orbit_evidence(orbits, bifs, branch_ok):
