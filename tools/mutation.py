@@ -40,7 +40,7 @@ PKG = "src/ridechaos"
 DEFAULT_TESTS = [
     "tests/test_physics.py", "tests/test_classifier.py", "tests/test_model.py",
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
-    "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_cli.py",
+    "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py", "tests/test_cli.py",
     "tests/test_cli_analysis.py",
 ]  # fmt: skip
 
@@ -132,6 +132,17 @@ MUTANTS = [
            "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 2",
            "        click.echo(f\"ridechaos: error: {text}\", err=True)\n        return 1",
            "bad values exit 1 instead of 2"),
+    # -- orbits ----------------------------------------------------------------------------------
+    Mutant("M29", "orbits", "analysis/_orbits.py",
+           "m_new = m + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4)",
+           "m_new = m + h / 6.0 * (dk1 + dk2 + 2 * dk3 + dk4)",
+           "tangent of the RK4 map with a wrong stage weight"),
+    Mutant("M30", "orbits", "integrate/_tangent.py",
+           "jr[1, 2] += -sth * (l_f * f_f - l_r * f_r) * inv_j",
+           "jr[1, 2] += sth * (l_f * f_f - l_r * f_r) * inv_j",
+           "half-car Jacobian: the pitch lever's derivative with the wrong sign"),
+    Mutant("M31", "orbits", "analysis/_orbits.py", "fold = float(np.real(np.prod(1.0 - mu)))",
+           "fold = float(np.real(np.prod(1.0 + mu)))", "fold test function looks for mu = -1"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip
