@@ -130,3 +130,16 @@ def test_config_file_and_flags(tmp_path, capsys):
         assert main(["simulate", "--speed", "50", "--config", str(bad)]) == 2
         err = capsys.readouterr().err
         assert words in err and err.count("\n") == 1
+
+
+def test_mtvv_of_a_burst_is_its_running_rms():
+    """One second of a 4 m/s^2 sine inside ten quiet seconds: the running r.m.s. over 1 s peaks
+    at the burst's r.m.s. (4 / sqrt 2), while a_w over the record is diluted by sqrt(11)."""
+    from ridechaos.comfort._iso2631 import mtvv, rms
+
+    fs = 1000.0
+    t = np.arange(int(11 * fs)) / fs
+    a = np.where((t >= 5) & (t < 6), 4.0 * np.sin(2 * np.pi * 8 * t), 0.0)
+    assert mtvv(a, fs) == pytest.approx(4 / np.sqrt(2), rel=1e-3)
+    assert rms(a) == pytest.approx(4 / np.sqrt(2) / np.sqrt(11), rel=1e-3)
+    assert mtvv(np.full(500, 3.0), fs) == pytest.approx(3.0)  # a record shorter than 1 s

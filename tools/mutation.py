@@ -41,7 +41,7 @@ DEFAULT_TESTS = [
     "tests/test_physics.py", "tests/test_classifier.py", "tests/test_model.py",
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
     "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py", "tests/test_cli.py",
-    "tests/test_cli_analysis.py",
+    "tests/test_cli_analysis.py", "tests/test_roads.py",
 ]  # fmt: skip
 
 
@@ -143,6 +143,22 @@ MUTANTS = [
            "half-car Jacobian: the pitch lever's derivative with the wrong sign"),
     Mutant("M31", "orbits", "analysis/_orbits.py", "fold = float(np.real(np.prod(1.0 - mu)))",
            "fold = float(np.real(np.prod(1.0 + mu)))", "fold test function looks for mu = -1"),
+    Mutant("M32", "road", "road/_pieces.py",
+           "return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), xs[i]",
+           "return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), xs[i + 1]",
+           "profile road: the piece measured from its end knot"),
+    Mutant("M33", "road", "road/_pieces.py", "j = np.searchsorted(xs, s + tol, side=\"right\")",
+           "j = np.searchsorted(xs, s + tol, side=\"right\") + 1",
+           "profile road: every other knot skipped as a corner"),
+    Mutant("M34", "road", "road/_shapes.py", "amp = np.sqrt(2.0 * var)", "amp = np.sqrt(var)",
+           "ISO 8608: a cosine's amplitude from its variance without the factor 2"),
+    Mutant("M35", "road", "road/_envelope.py",
+           "cam = np.sqrt(np.maximum(radius**2 - xi**2, 0.0)) - radius",
+           "cam = np.sqrt(np.maximum(radius**2 - 2 * xi**2, 0.0)) - radius",
+           "rigid disc drawn as an ellipse of half the length"),
+    Mutant("M36", "comfort", "comfort/_iso2631.py", "return float(np.sqrt(np.max(c[k:] - c[:-k]) / k))",
+           "return float(np.sqrt(np.max(c[k:] - c[:-k]) / (k + 1)))",
+           "MTVV's running mean divided by one sample too many"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -31,6 +31,14 @@ COMMANDS = {
                  "Continue a periodic orbit in speed or in a vehicle or road parameter: stability "
                  "along the branch, and the folds, period doublings, tori and grazings on it, "
                  "located."),
+    "road": ("ridechaos.cli._roads", "road",
+             "Write a road profile (CSV s_m,z_m, a summary and a figure) from a preset, a hump "
+             "sequence, an ISO 8608 class or a measured CSV, optionally through a tyre's "
+             "envelope."),
+    "ride": ("ridechaos.cli._roads", "ride",
+             "Passes over a road at constant speeds: ISO 2631-1 comfort (a_w, VDV, MTVV, crest "
+             "factor), road holding (dynamic load coefficient, smallest tyre load, time off the "
+             "road), peak body acceleration and suspension travel, per speed, with figures."),
     "info": ("ridechaos.cli._info", "info",
              "What made a ridechaos file: kind, version, git revision, time, configuration."),
     "config": ("ridechaos.cli._info", "config",

@@ -54,17 +54,30 @@ def weighting(f, name: str = "Wk") -> np.ndarray:
     return np.where(f > 0, out, 0.0)
 
 
-def weighted_signal(a, fs: float, name: str = "Wk") -> np.ndarray:
+def weighted_signal(a, fs: float, name: str = "Wk", pad: bool = False) -> np.ndarray:
     """The frequency-weighted acceleration, by multiplying the signal's spectrum by ``W``.
 
     Exact for a periodic steady state recorded over a whole number of periods (the FFT of such
-    a record has no leakage); for other records it is circular filtering, so trim a transient
-    first.
+    a record has no leakage). For a record that starts and ends at rest (a pass over a road),
+    ``pad`` appends as many zeros as the record is long, so the filtering is linear, not
+    circular.
     """
     a = np.asarray(a, dtype=float)
-    spec = np.fft.rfft(a - a.mean())
-    f = np.fft.rfftfreq(a.size, d=1.0 / fs)
-    return np.fft.irfft(spec * weighting(f, name), n=a.size)
+    n = a.size * (2 if pad else 1)
+    spec = np.fft.rfft(a - (0.0 if pad else a.mean()), n=n)
+    f = np.fft.rfftfreq(n, d=1.0 / fs)
+    return np.fft.irfft(spec * weighting(f, name), n=n)[: a.size]
+
+
+def mtvv(aw, fs: float, tau: float = 1.0) -> float:
+    """Maximum transient vibration value: the largest running r.m.s. of ``aw`` over ``tau``
+    seconds (ISO 2631-1 clause 6.3.1, linear integration), m/s^2."""
+    aw = np.asarray(aw, dtype=float)
+    k = max(1, int(round(tau * fs)))
+    if aw.size <= k:
+        return rms(aw)
+    c = np.concatenate([[0.0], np.cumsum(aw * aw)])
+    return float(np.sqrt(np.max(c[k:] - c[:-k]) / k))
 
 
 def rms(x) -> float:
@@ -83,11 +96,11 @@ def comfort_band(a_v: float) -> list[str]:
     return [label for lo, hi, label in COMFORT_BANDS if lo <= a_v < hi] or ["not uncomfortable"]
 
 
-def vibration_measures(a, fs: float, name: str = "Wk") -> dict:
-    """Weighted r.m.s. ``a_w``, peak, crest factor, VDV, and whether the standard's additional
-    method applies (crest factor above 9, clause 6.2.1, or ``VDV / (a_w T^(1/4)) > 1.75``,
-    clause 6.3.3)."""
-    aw = weighted_signal(a, fs, name)
+def vibration_measures(a, fs: float, name: str = "Wk", pad: bool = False) -> dict:
+    """Weighted r.m.s. ``a_w``, peak, crest factor, VDV, MTVV, and whether the standard's
+    additional method applies (crest factor above 9, clause 6.2.1, or
+    ``VDV / (a_w T^(1/4)) > 1.75``, clause 6.3.3)."""
+    aw = weighted_signal(a, fs, name, pad)
     a_w = rms(aw)
     peak = float(np.max(np.abs(aw))) if aw.size else 0.0
     crest = peak / a_w if a_w > 0 else 0.0
@@ -95,4 +108,4 @@ def vibration_measures(a, fs: float, name: str = "Wk") -> dict:
     duration = aw.size / fs
     ratio = dose / (a_w * duration**0.25) if a_w > 0 else 0.0
     return {"a_w": a_w, "peak": peak, "crest_factor": crest, "vdv": dose,
-            "vdv_ratio": ratio, "use_vdv": bool(crest > 9.0 or ratio > 1.75)}  # fmt: skip
+            "vdv_ratio": ratio, "mtvv": mtvv(aw, fs), "use_vdv": bool(crest > 9.0 or ratio > 1.75)}  # fmt: skip

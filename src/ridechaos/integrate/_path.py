@@ -172,3 +172,32 @@ def pass_kernel(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt,
                                   sec_y[j], final[j])  # fmt: skip
         status[j] = st
         n_sec[j] = ns
+
+
+@nb.njit(parallel=True, cache=True)
+def road_kernel(y0, p, fast, act, road, wheelbase, start, v, t_end, dt, tol, rec_every,
+                hist_t, hist_s, hist_v, hist_y, n_hist, final, status):  # fmt: skip
+    """``M`` constant-speed runs over one road (any road: a profile or a hump field), one per
+    speed ``v[j]`` (m/s), in parallel, each with its time history: ``integrate_one`` with the
+    profile ``v(t) = v[j]`` for ``t_end[j]`` s in steps ``dt[j]``, a sample every
+    ``rec_every[j]`` steps into row ``j`` of ``hist_*``."""
+    m_total = v.shape[0]
+    for j in nb.prange(m_total):
+        pj = np.empty((L.N_PARAM, 1))
+        for q in range(L.N_PARAM):
+            pj[q, 0] = p[j, q]
+        xb = np.empty(2)
+        xb[0] = 0.0
+        xb[1] = t_end[j]
+        cv = np.empty((1, 1))
+        cv[0, 0] = v[j]
+        cs = np.empty((2, 1))
+        cs[0, 0] = v[j]
+        cs[1, 0] = 0.0
+        st_ = np.empty(0)
+        sy_ = np.empty((0, L.N_STATE))
+        st, nh, _ = integrate_one(y0[j], pj, fast, act, road, wheelbase, start, xb, cv, cs,
+                                  t_end[j], dt[j], tol, rec_every[j], hist_t[j], hist_s[j],
+                                  hist_v[j], hist_y[j], st_, st_, sy_, final[j])  # fmt: skip
+        status[j] = st
+        n_hist[j] = nh

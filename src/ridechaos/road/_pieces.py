@@ -3,6 +3,31 @@
 import math
 
 import numba as nb
+import numpy as np
+
+
+@nb.njit(inline="always", cache=True)
+def _profile_piece(s, road):
+    n = int(road[1])
+    xs = road[2:2 + n]
+    zs = road[2 + n:2 + 2 * n]
+    i = np.searchsorted(xs, s, side="right") - 1
+    if i < 0:
+        return zs[0], 0.0, s
+    if i >= n - 1:
+        return zs[n - 1], 0.0, s
+    return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), xs[i]
+
+
+@nb.njit(inline="always", cache=True)
+def _profile_corner(s, road, tol):
+    """Every knot of a profile is a corner (kind 1: no section event)."""
+    n = int(road[1])
+    xs = road[2:2 + n]
+    j = np.searchsorted(xs, s + tol, side="right")
+    if j >= n:
+        return math.inf, -1
+    return xs[j], 1
 
 
 @nb.njit(cache=True)
@@ -10,8 +35,11 @@ def road_piece(s, road):
     """The linear road piece under road coordinate ``s``.
 
     Returns ``(z0, slope, s0)``: on the piece, ``z(x) = z0 + slope * (x - s0)``. A point on a
-    corner belongs to the piece that starts there. ``road`` is ``HumpField.pack()``.
+    corner belongs to the piece that starts there. ``road`` is ``HumpField.pack()`` or
+    ``RoadProfile.pack()`` (first entry -1).
     """
+    if road[0] < 0.0:
+        return _profile_piece(s, road)
     h, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
     k = math.floor(s / lp)
     if k < 0 or (nh >= 0 and k >= nh):
@@ -34,6 +62,8 @@ def next_corner(s, road, tol):
     ``kind`` is 0 at a hump's start, 1 at the top of its ramp, 2 at the start of its fall,
     3 at its end; ``(inf, -1)`` when no corner lies ahead.
     """
+    if road[0] < 0.0:
+        return _profile_corner(s, road, tol)
     _, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
     x = s + tol
     k = math.floor(x / lp)

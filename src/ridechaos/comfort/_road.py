@@ -1,0 +1,111 @@
+"""Comfort and road holding of passes over a road with no period (a hump sequence, a rough
+road, a measured profile): what the time history says, batched over speeds.
+
+Per speed: ISO 2631-1 seat comfort (``a_w``, VDV, MTVV, crest factor and whether the standard
+asks for VDV), the pitch's ``a_w`` and the total value; road holding (the dynamic load
+coefficient ``sigma(F_z) / F_static``, the smallest ``F_z / F_static``, time off the road); the
+peak vertical body acceleration; the suspension's largest compression and extension from the
+static position.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ridechaos.comfort._iso2631 import PITCH_FACTOR, comfort_band, vibration_measures
+from ridechaos.integrate._api import _pack_vehicles
+from ridechaos.integrate._roads import road_runs, status_name
+from ridechaos.model import Vehicle
+from ridechaos.model._equations import THETA_MAX, X_MAX, forces_along
+from ridechaos.road import HumpField, RoadProfile
+
+MEASURES = ("a_w_seat", "vdv_seat", "mtvv_seat", "crest_factor_seat", "a_w_pitch",
+            "a_v_total", "peak_body_acceleration_g", "dlc_front", "dlc_rear",
+            "min_load_ratio_front", "min_load_ratio_rear", "lift_off_s_front",
+            "lift_off_s_rear", "compression_max_m", "extension_max_m")  # fmt: skip
+
+
+def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) -> dict:
+    """The measures of one pass from its history ``t`` (s), states ``y`` (n, 8), front-axle
+    positions ``s`` (m) at speed ``v`` (m/s)."""
+    fs = 1.0 / float(np.median(np.diff(t)))
+    wb = vehicle.wheelbase
+    zf, zfd = road.height(s), np.asarray(road.slope(s)) * v
+    zr, zrd = road.height(s - wb), np.asarray(road.slope(s - wb)) * v
+    p, fast, act = _pack_vehicles(vehicle, 1, None)
+    out = np.empty((s.size, 6))
+    forces_along(np.ascontiguousarray(p.T), fast, act, np.ascontiguousarray(y),
+                 *(np.ascontiguousarray(x, dtype=float) for x in (zf, zfd, zr, zrd)), out)
+    a_b, a_th = out[:, 4], out[:, 5]
+    th, om = y[:, 2], y[:, 3]
+    a_seat = a_b - seat_offset * (np.cos(th) * a_th - np.sin(th) * om**2)
+    seat = vibration_measures(a_seat, fs, "Wk", pad=True)
+    pitch = vibration_measures(a_th, fs, "We", pad=True)
+    w_f, w_r = vehicle.static_loads
+    static = np.array([w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g])
+    tyre = out[:, 2:4]
+    load = tyre if vehicle.force_law == "preloaded" else tyre + static
+    ratio = load / static
+    d_f = y[:, 0] - vehicle.l_f * np.sin(th) - y[:, 4]
+    d_r = y[:, 0] + vehicle.l_r * np.sin(th) - y[:, 6]
+    d = np.stack([d_f, d_r], axis=1)
+    total = math.hypot(seat["a_w"], PITCH_FACTOR * pitch["a_w"])
+    return {
+        "a_w_seat": seat["a_w"], "vdv_seat": seat["vdv"], "mtvv_seat": seat["mtvv"],
+        "crest_factor_seat": seat["crest_factor"], "use_vdv": seat["use_vdv"],
+        "a_w_pitch": pitch["a_w"], "a_v_total": total, "comfort": comfort_band(total),
+        "peak_body_acceleration_g": float(np.max(np.abs(a_b)) / vehicle.g),
+        "dlc_front": float(np.std(load[:, 0]) / static[0]),
+        "dlc_rear": float(np.std(load[:, 1]) / static[1]),
+        "min_load_ratio_front": float(np.min(ratio[:, 0])),
+        "min_load_ratio_rear": float(np.min(ratio[:, 1])),
+        "lift_off_s_front": float(np.sum(load[:, 0] <= 0.0) / fs),
+        "lift_off_s_rear": float(np.sum(load[:, 1] <= 0.0) / fs),
+        "compression_max_m": float(max(0.0, -np.min(d))),
+        "extension_max_m": float(max(0.0, np.max(d))),
+        "record_s": float(t[-1] - t[0]),
+    }  # fmt: skip
+
+
+def explain_divergence(t, y) -> str:
+    """Which quantity left the physical range, when, and by how much: read from the last
+    recorded samples of a diverged run."""
+    names = (("body heave x_b", 0, X_MAX, "m"), ("pitch theta", 2, THETA_MAX, "rad"),
+             ("front wheel x_f", 4, X_MAX, "m"), ("rear wheel x_r", 6, X_MAX, "m"))  # fmt: skip
+    good = np.all(np.isfinite(y), axis=1)
+    if not np.any(good):
+        return "left the physical range at once"
+    k = int(np.nonzero(good)[0][-1])
+    worst = max(names, key=lambda n: abs(y[k, n[1]]) / n[2])
+    label, i, lim, unit = worst
+    return (f"{label} reached {y[k, i]:+.3g} {unit} at t = {t[k]:.3f} s, "
+            f"{100 * abs(y[k, i]) / lim:.0f}% of its limit {lim:g} {unit}, just before the run "
+            "left the physical range")  # fmt: skip
+
+
+def ride_over_road(road, speeds, vehicle: Vehicle = Vehicle(), seat_offset: float = 0.4,
+                   settle: float = 2.0, record_rate: float = 500.0, progress=None):  # fmt: skip
+    """Passes over ``road`` at each speed (m/s): ``(dataset of histories, list of measures)``;
+    a diverged pass gets ``{"status": "diverged", "reason": ...}``."""
+    if not isinstance(road, RoadProfile | HumpField):
+        raise TypeError("road must be a RoadProfile or a HumpField")
+    ds = road_runs(road, speeds, vehicle, settle=settle, record_rate=record_rate)
+    rows = []
+    for j in range(ds.sizes["speed"]):
+        n = int(ds["n_samples"].values[j])
+        t = ds["time"].values[j, :n]
+        y = ds["state"].values[j, :n]
+        s = ds["position"].values[j, :n]
+        v = float(ds["speed"].values[j])
+        st = status_name(ds["status"].values[j])
+        row = {"speed_kmh": float(ds["speed_kmh"].values[j]), "status": st}
+        if st == "ok":
+            row.update(pass_measures(t, y, s, v, vehicle, road, seat_offset))
+        else:
+            row["reason"] = explain_divergence(t, y)
+        rows.append(row)
+        if progress is not None:
+            progress(j + 1, ds.sizes["speed"])
+    return ds, rows
