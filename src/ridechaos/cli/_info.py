@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 
 import click
 
@@ -67,8 +68,14 @@ def defaults_toml() -> str:
     lines = ["# ridechaos configuration: use with --config FILE.toml on any command.",
              "# Flags on the command line override these values. SI units.", "", "[vehicle]"]
     veh = Vehicle()
+    lines.append('preset = "paper"  # paper | passenger-car: the keys below override its values')
     for f in dataclasses.fields(Vehicle):
+        if f.name == "stop_table":
+            continue
         v = getattr(veh, f.name)
+        if isinstance(v, float) and math.isinf(v):
+            lines.append(f"# {f.name} = 0.07  # {_VEHICLE_HELP[f.name]}")
+            continue
         note = "preloaded | equilibrium | linear" if f.name == "force_law" else _VEHICLE_HELP[f.name]
         lines.append(f"{f.name} = {_toml_value(v)}  # {note}")
     lines += ["", "[road]"]

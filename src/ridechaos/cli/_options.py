@@ -26,21 +26,52 @@ _VEHICLE_HELP = {
     "c_f2u": "front damper in rebound [N s/m]", "c_f2d": "front damper in compression [N s/m]",
     "c_r2u": "rear damper in rebound [N s/m]", "c_r2d": "rear damper in compression [N s/m]",
     "g": "gravity [m/s^2]",
+    "stop_jounce": "bump-stop clearance in compression from the static position [m] (inf: none)",
+    "stop_rebound": "rebound-stop clearance in extension from the static position [m] (inf: none)",
 }  # fmt: skip
+_NOT_FLAGS = ("force_law", "stop_table")
 
 
 def vehicle_options(f):
-    """Add ``--force-law`` and one flag per Table 2 parameter (``--m-b``, ``--k-f2``, ...)."""
+    """Add ``--vehicle PRESET``, ``--force-law`` and one flag per parameter (``--m-b``,
+    ``--k-f2``, ...). A flag's default is the paper's value; a flag given (or set by a config
+    file) overrides the preset's value, the others take the preset's."""
+    from ridechaos.model._presets import VEHICLE_PRESETS
+
     defaults = Vehicle()
     for fld in reversed(dataclasses.fields(Vehicle)):
-        if fld.name == "force_law":
+        if fld.name in _NOT_FLAGS:
             continue
         flag = "--" + fld.name.replace("_", "-")
         f = click.option(flag, fld.name, type=float, default=getattr(defaults, fld.name),
                          show_default=True, help=_VEHICLE_HELP[fld.name])(f)  # fmt: skip
     f = click.option("--force-law", type=click.Choice(FORCE_LAWS), default="preloaded",
                      show_default=True, help="force law (see docs/model.md)")(f)  # fmt: skip
+    f = click.option("--vehicle", "vehicle_name", type=click.Choice(list(VEHICLE_PRESETS)),
+                     default="paper", show_default=True,
+                     help="vehicle preset (docs/vehicle.md); the flags below override its "
+                          "values")(f)  # fmt: skip
     return f
+
+
+def take_vehicle(kwargs: dict) -> Vehicle:
+    """The vehicle from ``--vehicle`` and the flags that were given; removes them from
+    ``kwargs``."""
+    from ridechaos.model._presets import vehicle_preset
+
+    ctx = click.get_current_context(silent=True)
+    explicit = kwargs.pop("_explicit", set())
+    name = kwargs.pop("vehicle_name", "paper")
+    changes = {}
+    for fld in dataclasses.fields(Vehicle):
+        if fld.name == "stop_table":
+            continue
+        value = kwargs.pop(fld.name)
+        src = ctx.get_parameter_source(fld.name) if ctx is not None else None
+        given = fld.name in explicit or (src is not None and src.name == "COMMANDLINE")
+        if given or name == "paper":
+            changes[fld.name] = value
+    return vehicle_preset(name, **changes)
 
 
 def road_options(f):
@@ -86,9 +117,7 @@ def model_options(f):
 
 def take_model(kwargs: dict) -> tuple[Vehicle, HumpField, Numerics]:
     """Build (and so validate) the model from the flags; remove them from ``kwargs``."""
-    vehicle = Vehicle(force_law=kwargs.pop("force_law"),
-                      **{f.name: kwargs.pop(f.name) for f in dataclasses.fields(Vehicle)
-                         if f.name != "force_law"})  # fmt: skip
+    vehicle = take_vehicle(kwargs)
     road = HumpField(h=kwargs.pop("hump_height"), S1=kwargs.pop("hump_length"),
                      S2=kwargs.pop("gap"), a=kwargs.pop("ramp"), n_humps=kwargs.pop("humps"),
                      start=kwargs.pop("start"))  # fmt: skip
@@ -99,7 +128,8 @@ def take_model(kwargs: dict) -> tuple[Vehicle, HumpField, Numerics]:
 
 # config-file sections and the flags (parameter names) their keys set
 _SECTIONS = {
-    "vehicle": {f.name: f.name for f in dataclasses.fields(Vehicle)},
+    "vehicle": {**{f.name: f.name for f in dataclasses.fields(Vehicle) if f.name != "stop_table"},
+                "preset": "vehicle_name"},
     "road": {"h": "hump_height", "S1": "hump_length", "S2": "gap", "a": "ramp",
              "n_humps": "humps", "start": "start"},
     "numerics": {"steps_per_period": "steps_per_period", "transient": "transient",
@@ -139,7 +169,7 @@ def apply_config(path: str, kwargs: dict) -> None:
                 raise click.BadParameter(f"{path}: unknown key {section}.{key}; allowed: "
                                          f"{', '.join(_SECTIONS[section])}", param_hint="--config")
             name = _SECTIONS[section][key]
-            want = str if name == "force_law" else int if name in (
+            want = str if name in ("force_law", "vehicle_name") else int if name in (
                 "steps_per_period", "periods", "humps") else float  # fmt: skip
             ok = isinstance(value, want) or (want is float and isinstance(value, int))
             if isinstance(value, bool) or not ok:
@@ -148,6 +178,7 @@ def apply_config(path: str, kwargs: dict) -> None:
             src = ctx.get_parameter_source(name)
             if src is None or src.name != "COMMANDLINE":
                 kwargs[name] = float(value) if want is float else value
+                kwargs.setdefault("_explicit", set()).add(name)
 
 
 def _apply_command_table(path, command, table, own, kwargs, ctx):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import dataclasses
 import json
 import math
 from pathlib import Path
@@ -149,18 +148,21 @@ def ride(road_text, envelope, speeds, v_from, v_to, step, seat_offset, settle, r
     """Passes over a road at constant speeds: ISO 2631-1 comfort (a_w, VDV, MTVV, crest factor),
     road holding (dynamic load coefficient, smallest tyre load, time off the road), peak body
     acceleration and suspension travel, per speed, with figures."""
-    from ridechaos.model import Vehicle
+    from ._options import take_vehicle
 
+    kw = dict(vehicle_kw)
     if config_file is not None:
-        kw = dict(vehicle_kw, road_text=road_text, envelope=envelope, speeds=speeds,
-                  v_from=v_from, v_to=v_to, step=step, seat_offset=seat_offset, settle=settle,
+        kw.update(road_text=road_text, envelope=envelope, speeds=speeds, v_from=v_from,
+                  v_to=v_to, step=step, seat_offset=seat_offset, settle=settle,
                   record_rate=record_rate, out=out)  # fmt: skip
         apply_config(config_file, kw)
-        vehicle_kw = {f.name: kw[f.name] for f in dataclasses.fields(Vehicle)}
         road_text, envelope, speeds = kw["road_text"], kw["envelope"], kw["speeds"]
         v_from, v_to, step, out = kw["v_from"], kw["v_to"], kw["step"], kw["out"]
         seat_offset, settle, record_rate = kw["seat_offset"], kw["settle"], kw["record_rate"]
-    vehicle = Vehicle(**vehicle_kw)
+    try:
+        vehicle = take_vehicle(kw)
+    except ValueError as exc:
+        raise click.UsageError(str(exc)) from None
     for name, value, ok in (("--settle", settle, settle >= 0), ("--record-rate", record_rate,
                             record_rate >= 50), ("--seat-offset", seat_offset, True)):  # fmt: skip
         if not (math.isfinite(value) and ok):

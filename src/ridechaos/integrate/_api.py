@@ -84,7 +84,7 @@ def _pack_vehicles(vehicles, m, active):
         raise ValueError(f"need one vehicle or {m} vehicles, got {len(vehicles)}")
     fast = all(v.pow_code() == POW_FAST for v in vehicles)
     p = np.ascontiguousarray(np.stack([v.pack(active) for v in vehicles]))
-    act = active is not None and bool(np.any(active.gains))
+    act = (active is not None and bool(np.any(active.gains))) or any(v.has_stops for v in vehicles)
     return p, fast, act
 
 

@@ -51,6 +51,41 @@ def _spow(x, n, fast, fast_n):
 
 
 @nb.njit(inline="always", cache=True)
+def _stop_table(p, j, x):
+    """The stop's force (N, >= 0) at compression ``x > 0`` (m): cubic Hermite between the
+    table's knots, linear beyond the last."""
+    n = L.N_STOP_KNOTS
+    x_last = p[L.STOP_X + n - 1, j]
+    if x >= x_last:
+        return p[L.STOP_F + n - 1, j] + p[L.STOP_M + n - 1, j] * (x - x_last)
+    i = 0
+    while i < n - 2 and x >= p[L.STOP_X + i + 1, j]:
+        i += 1
+    x0 = p[L.STOP_X + i, j]
+    hx = p[L.STOP_X + i + 1, j] - x0
+    t = (x - x0) / hx
+    t2 = t * t
+    t3 = t2 * t
+    return ((2 * t3 - 3 * t2 + 1) * p[L.STOP_F + i, j] + (t3 - 2 * t2 + t) * hx * p[L.STOP_M + i, j]
+            + (-2 * t3 + 3 * t2) * p[L.STOP_F + i + 1, j]
+            + (t3 - t2) * hx * p[L.STOP_M + i + 1, j])  # fmt: skip
+
+
+@nb.njit(inline="always", cache=True)
+def _stop(p, j, d):
+    """Bump- and rebound-stop force on the suspension (tension positive) at extension ``d``
+    from the static position: a compression beyond ``stop_jounce`` pushes body and wheel
+    apart, an extension beyond ``stop_rebound`` pulls them together."""
+    over_j = -d - p[L.STOP_JOUNCE, j]
+    over_r = d - p[L.STOP_REBOUND, j]
+    if over_j > 0.0:
+        return -_stop_table(p, j, over_j)
+    if over_r > 0.0:
+        return _stop_table(p, j, over_r)
+    return 0.0
+
+
+@nb.njit(inline="always", cache=True)
 def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     """Suspension forces ``F_f, F_r`` (tension positive), tyre forces ``P_f, P_r`` (pushing
     the wheel up) and ``sin, cos`` of the pitch: SPEC section 1.
@@ -90,7 +125,9 @@ def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     c_r = p[L.C_R2U, j] if dd_r > 0.0 else p[L.C_R2D, j]
     f_f = fs_f + c_f * dd_f
     f_r = fs_r + c_r * dd_r
-    if act:
+    if act:  # active forces and bump stops: the general path only
+        f_f += _stop(p, j, d_f)
+        f_r += _stop(p, j, d_r)
         g0 = L.GAIN0
         g1 = L.GAIN0 + L.N_STATE
         f_f -= (p[g0, j] * y0 + p[g0 + 1, j] * y1 + p[g0 + 2, j] * y2 + p[g0 + 3, j] * y3

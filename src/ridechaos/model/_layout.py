@@ -22,7 +22,15 @@ S_F, S_R, T_F, T_R = 21, 22, 23, 24  # static spring and tyre compressions (prel
 INV_MB, INV_J, INV_MF, INV_MR = 25, 26, 27, 28  # reciprocal masses and inertia
 UNILATERAL = 29  # 1.0: tyres push but never pull (preloaded law); 0.0: bilateral tyres
 GAIN0 = 30  # 2 x 8 active-force gain matrix, row-major: u_f = -G[0] @ y, u_r = -G[1] @ y
-N_PARAM = GAIN0 + 2 * N_STATE
+# Bump and rebound stops: clearances (m; inf: no stop), then the stop's force-compression table
+# (knots from 0 m / 0 N) with its shape-preserving (PCHIP) slopes; front and rear share it.
+STOP0 = GAIN0 + 2 * N_STATE
+STOP_JOUNCE, STOP_REBOUND = STOP0, STOP0 + 1
+N_STOP_KNOTS = 7
+STOP_X = STOP0 + 2  # N_STOP_KNOTS compressions (m)
+STOP_F = STOP_X + N_STOP_KNOTS  # forces (N)
+STOP_M = STOP_F + N_STOP_KNOTS  # slopes dF/dx (N/m)
+N_PARAM = STOP_M + N_STOP_KNOTS
 
 # The force laws differ only in data: spring force -k spow(S - D), tyre force k spow(T - e) - c e'
 # with S, T the static compressions (preloaded) or 0 (equilibrium, linear), gravity g or 0,

@@ -12,6 +12,11 @@ from ridechaos.model import _layout as L
 
 FORCE_LAWS = ("preloaded", "equilibrium", "linear")
 
+# Force (N) against stop compression (m): the progressive jounce-bumper curve of the Adams/Car
+# example data that Project Chrono ships (linear to 1 kN at 10 mm, 125 kN at 60 mm).
+CHRONO_STOP_TABLE = ((0.0, 0.0), (0.010, 1000.0), (0.020, 2500.0), (0.030, 4500.0),
+                     (0.040, 7500.0), (0.050, 12500.0), (0.060, 125000.0))  # fmt: skip
+
 
 def _check_positive(name: str, value: float) -> None:
     if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -61,8 +66,28 @@ class Vehicle:
     c_r2d: float = 359.7
     g: float = 9.81
     force_law: str = "preloaded"
+    stop_jounce: float = math.inf
+    stop_rebound: float = math.inf
+    stop_table: tuple = CHRONO_STOP_TABLE
 
     def __post_init__(self) -> None:
+        for name in ("stop_jounce", "stop_rebound"):
+            if getattr(self, name) is None:  # None: no stop (JSON has no infinity)
+                object.__setattr__(self, name, math.inf)
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and value > 0 and not math.isnan(value)):
+                raise ValueError(f"{name} (the clearance before the stop engages) must be > 0 m "
+                                 f"or inf for no stop, got {value!r}")  # fmt: skip
+        table = tuple(tuple(float(v) for v in row) for row in self.stop_table)
+        xs = [r[0] for r in table]
+        fs = [r[1] for r in table]
+        ok = 2 <= len(table) <= L.N_STOP_KNOTS and all(len(r) == 2 for r in table)
+        ok = ok and xs[0] == 0.0 and fs[0] == 0.0 and all(np.isfinite(xs + fs))
+        ok = ok and all(b > a for a, b in zip(xs, xs[1:])) and all(b >= a for a, b in zip(fs, fs[1:]))
+        if not ok:
+            raise ValueError(f"stop_table must be 2 to {L.N_STOP_KNOTS} (compression m, force N) "
+                             "rows from (0, 0), compressions increasing, forces not decreasing")
+        object.__setattr__(self, "stop_table", table)
         for name in ("m_b", "J", "m_f", "m_r", "l_f", "l_r", "k_f1", "k_r1", "k_f2", "k_r2", "g"):
             _check_positive(name, getattr(self, name))
         for name in ("c_f1", "c_r1", "c_f2u", "c_f2d", "c_r2u", "c_r2d"):
@@ -77,6 +102,10 @@ class Vehicle:
             )
 
     # -- derived quantities -------------------------------------------------------------
+    @property
+    def has_stops(self) -> bool:
+        return math.isfinite(self.stop_jounce) or math.isfinite(self.stop_rebound)
+
     @property
     def wheelbase(self) -> float:
         """Distance from the front to the rear axle, ``l_f + l_r`` (m)."""
@@ -110,7 +139,12 @@ class Vehicle:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        d = dataclasses.asdict(self)
+        for name in ("stop_jounce", "stop_rebound"):
+            if math.isinf(d[name]):
+                d[name] = None
+        d["stop_table"] = [list(r) for r in self.stop_table]
+        return d
 
     # -- kernel interface ---------------------------------------------------------------
     def pow_code(self) -> int:
@@ -134,8 +168,31 @@ class Vehicle:
         p[L.INV_MB], p[L.INV_J] = 1.0 / self.m_b, 1.0 / self.J
         p[L.INV_MF], p[L.INV_MR] = 1.0 / self.m_f, 1.0 / self.m_r
         if active is not None:
-            p[L.GAIN0 :] = active.gains.ravel()
+            p[L.GAIN0 : L.GAIN0 + 2 * L.N_STATE] = active.gains.ravel()
+        p[L.STOP_JOUNCE], p[L.STOP_REBOUND] = self.stop_jounce, self.stop_rebound
+        p[L.STOP_X : L.STOP_X + L.N_STOP_KNOTS], p[L.STOP_F : L.STOP_F + L.N_STOP_KNOTS], \
+            p[L.STOP_M : L.STOP_M + L.N_STOP_KNOTS] = stop_knots(self.stop_table)
         return p
+
+
+def stop_knots(table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The stop table as the kernel reads it: ``N_STOP_KNOTS`` compressions, forces and
+    shape-preserving slopes (Fritsch-Carlson PCHIP, via SciPy); a shorter table is extended
+    along its last secant, which the kernel also uses beyond the last knot."""
+    from scipy.interpolate import PchipInterpolator
+
+    x = np.array([r[0] for r in table], dtype=float)
+    f = np.array([r[1] for r in table], dtype=float)
+    m = PchipInterpolator(x, f).derivative()(x)
+    last = (f[-1] - f[-2]) / (x[-1] - x[-2])
+    m[-1] = max(m[-1], 0.0)
+    n_more = L.N_STOP_KNOTS - x.size
+    if n_more:
+        dx = x[-1] - x[-2]
+        x = np.concatenate([x, x[-1] + dx * np.arange(1, n_more + 1)])
+        f = np.concatenate([f, f[-1] + last * dx * np.arange(1, n_more + 1)])
+        m = np.concatenate([m, np.full(n_more, last)])
+    return x, f, m
 
 
 @dataclass(frozen=True)
