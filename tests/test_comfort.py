@@ -140,6 +140,7 @@ def test_mtvv_of_a_burst_is_its_running_rms():
     fs = 1000.0
     t = np.arange(int(11 * fs)) / fs
     a = np.where((t >= 5) & (t < 6), 4.0 * np.sin(2 * np.pi * 8 * t), 0.0)
-    assert mtvv(a, fs) == pytest.approx(4 / np.sqrt(2), rel=1e-3)
+    # the 1 s window that holds the burst holds 8 whole periods: sin^2 averages to 1/2 exactly
+    assert mtvv(a, fs) == pytest.approx(4 / np.sqrt(2), rel=1e-9)
     assert rms(a) == pytest.approx(4 / np.sqrt(2) / np.sqrt(11), rel=1e-3)
     assert mtvv(np.full(500, 3.0), fs) == pytest.approx(3.0)  # a record shorter than 1 s

@@ -6,11 +6,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import oracle
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.signal import welch
 
-import oracle
 import ridechaos as rc
 from ridechaos import road as R
 from ridechaos.integrate._roads import road_runs
@@ -266,3 +266,23 @@ def test_point_follower_leaves_a_circular_crest_at_sqrt_g_rc():
         if np.any(off):  # where it leaves: where z'' turns convex, not before
             assert base + 2.0 <= s[off][0] <= base + 2 * half
     assert lifted == [False, True]
+
+
+def test_opencrg_profile_reads_the_wheel_track(tmp_path):
+    """A CRG file written with the reader's own writer: a 50 mm plateau under v = 0.8 m only;
+    the track at v = 0.8 m sees it, the centre line does not."""
+    pycrg = pytest.importorskip("pycrg")
+    u = np.arange(0.0, 20.0, 0.01)
+    v = np.array([-1.0, 0.0, 0.8, 1.0])
+    z = np.zeros((u.size, v.size))
+    z[(u > 5) & (u < 6), 2] = 0.05
+    path = tmp_path / "bump.crg"
+    pycrg.write(str(path), z, 0.01, v)
+    track = R.parse_road(f"{path}:v=0.8")
+    assert track.height(5.5) == pytest.approx(0.05, abs=1e-9)
+    assert track.height(4.0) == pytest.approx(0.0, abs=1e-9)
+    centre = R.from_crg(str(path), v=0.0)
+    assert np.max(np.abs(centre.z)) < 1e-9
+    assert R.make_road(**track.recipe).digest() == track.digest()
+    with pytest.raises(ValueError, match="outside"):
+        R.from_crg(str(path), v=2.0)

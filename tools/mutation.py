@@ -42,6 +42,7 @@ DEFAULT_TESTS = [
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
     "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py", "tests/test_cli.py",
     "tests/test_cli_analysis.py", "tests/test_roads.py",
+    "tests/test_vehicle.py",
 ]  # fmt: skip
 
 
@@ -159,6 +160,12 @@ MUTANTS = [
     Mutant("M36", "comfort", "comfort/_iso2631.py", "return float(np.sqrt(np.max(c[k:] - c[:-k]) / k))",
            "return float(np.sqrt(np.max(c[k:] - c[:-k]) / (k + 1)))",
            "MTVV's running mean divided by one sample too many"),
+    Mutant("M37", "model", "model/_equations.py", "        return _stop_table(p, j, over_r)",
+           "        return -_stop_table(p, j, over_r)", "rebound stop pushes instead of pulling"),
+    Mutant("M38", "model", "model/_params.py", "m = PchipInterpolator(x, f).derivative()(x)",
+           "m = np.gradient(f, x)", "stop table by central differences (overshoots, not monotone)"),
+    Mutant("M39", "cli", "cli/_options.py", "        if given or name == \"paper\":",
+           "        if True:", "--vehicle preset overridden by the paper's flag defaults"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip

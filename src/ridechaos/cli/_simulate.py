@@ -119,6 +119,10 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
         history = simulate_history(prof, vehicle, road, numerics, decimate=decimate)
         title = f"{profile} pass, {vehicle.force_law} law, h = {road.h * 1e3:g} mm"
     result["status"] = status
+    if status != "ok":
+        from ridechaos.integrate._roads import explain_divergence
+
+        result["reason"] = explain_divergence(history["time"].values, history["state"].values)
     result["section"] = section_json(sec, STATE_NAMES)
     result["configuration"] = json.loads(section_ds.attrs["configuration"])
     if not no_files:
@@ -133,9 +137,11 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
         click.echo(json.dumps(result))
     else:
         click.echo(f"status: {status}; {len(sec)} section samples")
+        if "reason" in result:
+            click.echo(f"  {result['reason']}")
         for i, name in enumerate(STATE_NAMES):
             col = sec[..., i]
-            if col.size:
+            if col.size and np.any(np.isfinite(col)):
                 click.echo(f"  {name:7s} min {np.nanmin(col): .6e}  max {np.nanmax(col): .6e}")
         for f in result.get("files", []):
             click.echo(f"wrote {f}")

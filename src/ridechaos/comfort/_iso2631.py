@@ -107,5 +107,5 @@ def vibration_measures(a, fs: float, name: str = "Wk", pad: bool = False) -> dic
     dose = vdv(aw, fs)
     duration = aw.size / fs
     ratio = dose / (a_w * duration**0.25) if a_w > 0 else 0.0
-    return {"a_w": a_w, "peak": peak, "crest_factor": crest, "vdv": dose,
-            "vdv_ratio": ratio, "mtvv": mtvv(aw, fs), "use_vdv": bool(crest > 9.0 or ratio > 1.75)}  # fmt: skip
+    return {"a_w": a_w, "peak": peak, "crest_factor": crest, "vdv": dose, "vdv_ratio": ratio,
+            "mtvv": mtvv(aw, fs), "use_vdv": bool(crest > 9.0 or ratio > 1.75)}  # fmt: skip

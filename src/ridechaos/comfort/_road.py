@@ -16,9 +16,9 @@ import numpy as np
 
 from ridechaos.comfort._iso2631 import PITCH_FACTOR, comfort_band, vibration_measures
 from ridechaos.integrate._api import _pack_vehicles
-from ridechaos.integrate._roads import road_runs, status_name
+from ridechaos.integrate._roads import explain_divergence, road_runs, status_name
 from ridechaos.model import Vehicle
-from ridechaos.model._equations import THETA_MAX, X_MAX, forces_along
+from ridechaos.model._equations import forces_along
 from ridechaos.road import HumpField, RoadProfile
 
 MEASURES = ("a_w_seat", "vdv_seat", "mtvv_seat", "crest_factor_seat", "a_w_pitch",
@@ -67,22 +67,6 @@ def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) 
         "extension_max_m": float(max(0.0, np.max(d))),
         "record_s": float(t[-1] - t[0]),
     }  # fmt: skip
-
-
-def explain_divergence(t, y) -> str:
-    """Which quantity left the physical range, when, and by how much: read from the last
-    recorded samples of a diverged run."""
-    names = (("body heave x_b", 0, X_MAX, "m"), ("pitch theta", 2, THETA_MAX, "rad"),
-             ("front wheel x_f", 4, X_MAX, "m"), ("rear wheel x_r", 6, X_MAX, "m"))  # fmt: skip
-    good = np.all(np.isfinite(y), axis=1)
-    if not np.any(good):
-        return "left the physical range at once"
-    k = int(np.nonzero(good)[0][-1])
-    worst = max(names, key=lambda n: abs(y[k, n[1]]) / n[2])
-    label, i, lim, unit = worst
-    return (f"{label} reached {y[k, i]:+.3g} {unit} at t = {t[k]:.3f} s, "
-            f"{100 * abs(y[k, i]) / lim:.0f}% of its limit {lim:g} {unit}, just before the run "
-            "left the physical range")  # fmt: skip
 
 
 def ride_over_road(road, speeds, vehicle: Vehicle = Vehicle(), seat_offset: float = 0.4,

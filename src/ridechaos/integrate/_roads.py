@@ -14,11 +14,20 @@ import math
 import numpy as np
 import xarray as xr
 
-from ridechaos.integrate._api import (MAX_HISTORY_SAMPLES, MAX_SPEED, _attrs, _check_y0,
-                                      _pack_vehicles, check_work, configuration, threads_for)
+from ridechaos.integrate._api import (
+    MAX_HISTORY_SAMPLES,
+    MAX_SPEED,
+    _attrs,
+    _check_y0,
+    _pack_vehicles,
+    check_work,
+    configuration,
+    threads_for,
+)
 from ridechaos.integrate._numerics import Numerics, Status
 from ridechaos.integrate._path import road_kernel
 from ridechaos.model import STATE_NAMES, STATE_UNITS, ActiveForces, Vehicle
+from ridechaos.model._equations import THETA_MAX, X_MAX
 from ridechaos.road import HumpField, RoadProfile
 from ridechaos.units import ms_to_kmh
 
@@ -105,3 +114,19 @@ def road_runs(road, speeds, vehicle: Vehicle = Vehicle(), active: ActiveForces |
 
 def status_name(code: int) -> str:
     return Status(int(code)).name.lower()
+
+
+def explain_divergence(t, y) -> str:
+    """Which quantity left the physical range, when, and by how much: read from the last
+    recorded samples of a diverged run."""
+    names = (("body heave x_b", 0, X_MAX, "m"), ("pitch theta", 2, THETA_MAX, "rad"),
+             ("front wheel x_f", 4, X_MAX, "m"), ("rear wheel x_r", 6, X_MAX, "m"))  # fmt: skip
+    good = np.all(np.isfinite(y), axis=1)
+    if not np.any(good):
+        return "left the physical range at once"
+    k = int(np.nonzero(good)[0][-1])
+    worst = max(names, key=lambda n: abs(y[k, n[1]]) / n[2])
+    label, i, lim, unit = worst
+    return (f"{label} reached {y[k, i]:+.3g} {unit} at t = {t[k]:.3f} s, "
+            f"{100 * abs(y[k, i]) / lim:.0f}% of its limit {lim:g} {unit}, just before the run "
+            "left the physical range")  # fmt: skip

@@ -83,7 +83,7 @@ class Vehicle:
         fs = [r[1] for r in table]
         ok = 2 <= len(table) <= L.N_STOP_KNOTS and all(len(r) == 2 for r in table)
         ok = ok and xs[0] == 0.0 and fs[0] == 0.0 and all(np.isfinite(xs + fs))
-        ok = ok and all(b > a for a, b in zip(xs, xs[1:])) and all(b >= a for a, b in zip(fs, fs[1:]))
+        ok = ok and bool(np.all(np.diff(xs) > 0)) and bool(np.all(np.diff(fs) >= 0))
         if not ok:
             raise ValueError(f"stop_table must be 2 to {L.N_STOP_KNOTS} (compression m, force N) "
                              "rows from (0, 0), compressions increasing, forces not decreasing")

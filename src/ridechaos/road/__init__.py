@@ -10,9 +10,21 @@ from ridechaos._lazy import lazy
 from ridechaos.road._envelope import ENVELOPES, Tyre, envelope, moving_average, rigid_disc, tandem_cam
 from ridechaos.road._humps import HumpField
 from ridechaos.road._profile import RoadProfile
-from ridechaos.road._shapes import (ISO_CLASSES, PRESET_HELP, PRESETS, SHAPES, from_csv,
-                                    hump_shape, humps, iso8608, iso8608_gd, make_road,
-                                    parse_road, preset)
+from ridechaos.road._shapes import (
+                                    ISO_CLASSES,
+                                    PRESET_HELP,
+                                    PRESETS,
+                                    SHAPES,
+                                    from_crg,
+                                    from_csv,
+                                    hump_shape,
+                                    humps,
+                                    iso8608,
+                                    iso8608_gd,
+                                    make_road,
+                                    parse_road,
+                                    preset,
+)
 
 __getattr__, __dir__, _names = lazy(__name__, {
     "road_piece": "ridechaos.road._pieces",
@@ -20,6 +32,6 @@ __getattr__, __dir__, _names = lazy(__name__, {
 })  # fmt: skip
 
 __all__ = ["HumpField", "RoadProfile", "Tyre", "ENVELOPES", "ISO_CLASSES", "PRESETS",
-           "PRESET_HELP", "SHAPES", "envelope", "from_csv", "hump_shape", "humps", "iso8608",
+           "PRESET_HELP", "SHAPES", "envelope", "from_crg", "from_csv", "hump_shape", "humps", "iso8608",
            "iso8608_gd", "make_road", "moving_average", "parse_road", "preset", "rigid_disc",
            "tandem_cam", *_names]

@@ -233,6 +233,43 @@ def from_csv(path: str, start: float | None = None) -> RoadProfile:
     return RoadProfile(s, z, start, f"profile {path}", recipe)
 
 
+def from_crg(path: str, v: float = 0.0, du: float | None = None,
+             start: float | None = None) -> RoadProfile:
+    """A measured profile from an ASAM OpenCRG file: the heights along the reference line at
+    lateral offset ``v`` (m; a wheel track), every ``du`` m (default the file's own increment).
+    Needs the optional reader: ``pip install "ridechaos[crg]"`` (the ``pycrg`` bindings)."""
+    import hashlib
+
+    try:
+        import pycrg
+    except ImportError:
+        raise ValueError("reading OpenCRG files needs the optional reader: "
+                         "pip install 'ridechaos[crg]'") from None  # fmt: skip
+    try:
+        data = pycrg.DataSet.open(str(path))
+    except Exception as exc:  # the reader's own error classes
+        raise ValueError(f"{path}: not a readable OpenCRG file ({exc})") from None
+    try:
+        surface = pycrg.RoadSurface(data)
+        u0, u1 = surface.u_range()
+        v0, v1 = surface.v_range()
+        if not v0 <= v <= v1:
+            raise ValueError(f"{path}: lateral offset v = {v:g} m is outside the file's "
+                             f"{v0:g}..{v1:g} m")  # fmt: skip
+        step = float(surface.increments()[0]) if du is None else _positive("du", du)
+        u = np.arange(u0, u1 + step / 2, step)
+        u = u[u <= u1]
+        z = np.asarray(surface.uv_to_z_many(u, np.full(u.size, float(v))), dtype=float)
+        surface.close()
+    finally:
+        if hasattr(data, "close"):
+            data.close()
+    with open(path, "rb") as fh:
+        digest = hashlib.sha256(fh.read()).hexdigest()
+    recipe = dict(kind="crg", path=str(path), sha256=digest, v=float(v), du=du, start=start)
+    return RoadProfile(u - u[0], z - z[0], start, f"OpenCRG {path} at v = {v:g} m", recipe)
+
+
 def make_road(kind: str, envelope: dict | None = None, **kw) -> RoadProfile:
     """Rebuild a road from its ``recipe`` (with its enveloping filter, if any)."""
     road = _make(kind, **kw)
@@ -259,7 +296,9 @@ def _make(kind: str, **kw) -> RoadProfile:
         return iso8608(**kw)
     if kind == "csv":
         return from_csv(kw["path"], kw.get("start"))
-    raise ValueError(f"unknown road kind {kind!r}; allowed: humps, preset, iso8608, csv")
+    if kind == "crg":
+        return from_crg(kw["path"], kw["v"], kw["du"], kw.get("start"))
+    raise ValueError(f"unknown road kind {kind!r}; allowed: humps, preset, iso8608, csv, crg")
 
 
 def parse_road(text: str) -> RoadProfile:
@@ -267,10 +306,19 @@ def parse_road(text: str) -> RoadProfile:
 
     Forms: a preset name (``uk-round-top``), optionally with settings after a colon
     (``uk-round-top:count=5,spacing=60``); ``humps:shape=cosine,height=0.05,length=3,count=3``;
-    ``iso8608:C`` or ``iso8608:class=C,length=500,seed=3``; a CSV file (``road.csv``).
+    ``iso8608:C`` or ``iso8608:class=C,length=500,seed=3``; a CSV file (``road.csv``); an
+    OpenCRG file with an optional lateral offset (``track.crg:v=0.8``).
     """
     text = text.strip()
     head, _, tail = text.partition(":")
+    if head.lower().endswith(".crg"):
+        kw = {}
+        for item in filter(None, tail.split(",")):
+            key, _, value = item.partition("=")
+            if key.strip() not in ("v", "du"):
+                raise ValueError(f"--road {text!r}: an OpenCRG road takes v=... and du=...")
+            kw[key.strip()] = float(value)
+        return from_crg(head, **kw)
     if head.endswith(".csv") or (not tail and "/" in head):
         return from_csv(text)
     settings = {}
