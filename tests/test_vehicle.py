@@ -129,3 +129,28 @@ def test_vehicle_flag_and_config_preset(tmp_path):
     got = run("--config", str(cfg))
     assert got["m_b"] == 1300.0 and got["k_f1"] == 420e3
     assert run("--config", str(cfg), "--m-b", "1400")["m_b"] == 1400.0
+
+
+def test_stop_engagement_splits_the_step_and_keeps_4th_order():
+    """A 20 cm x 3 m cosine hump at 10 km/h drives the passenger car into its bump and rebound
+    stops without lifting a tyre (dampers made symmetric: no kink there). The force's slope
+    jumps where a stop engages; the path ends a step there, so halving the step still divides
+    the error by about 16 (without the split: 1st to 2nd order, errors 10-100 times larger)."""
+    from ridechaos import road as R
+    from ridechaos.integrate._roads import road_runs
+
+    car = vehicle_preset("passenger-car", c_f2d=3000.0, c_f2u=3000.0, c_r2u=3000.0,
+                         c_r2d=3000.0)  # fmt: skip
+    road = R.humps("cosine", 0.2, 3.0, count=1, run_in=1.0, run_out=1.0, dx=0.05)
+    v = rc.kmh_to_ms(10.0)
+    finals = []
+    for step in (2e-3, 1e-3, 5e-4, 2.5e-5):
+        ds = road_runs(road, [v], car, settle=0.3, max_step=step, record_rate=1 / 0.008)
+        n = int(ds["n_samples"].values[0])
+        y = ds["state"].values[0, :n]
+        d_f = y[:, 0] - car.l_f * np.sin(y[:, 2]) - y[:, 4]
+        assert -d_f.min() > car.stop_jounce and d_f.max() > car.stop_rebound
+        finals.append(ds["final_state"].values[0])
+    errs = [np.max(np.abs(f - finals[-1])) for f in finals[:-1]]
+    order = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(order > 3.6), (errs, order)

@@ -166,6 +166,8 @@ MUTANTS = [
            "m = np.gradient(f, x)", "stop table by central differences (overshoots, not monotone)"),
     Mutant("M39", "cli", "cli/_options.py", "        if given or name == \"paper\":",
            "        if True:", "--vehicle preset overridden by the paper's flag defaults"),
+    Mutant("M40", "integrate", "integrate/_path.py", "if act and _stop_crossed(p, y, r):",
+           "if False and _stop_crossed(p, y, r):", "steps not split where a stop engages"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -14,7 +14,7 @@ import numba as nb
 import numpy as np
 
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import out_of_range, rk4_step
+from ridechaos.model._equations import out_of_range, rk4_step, small_sin_cos
 from ridechaos.road._pieces import next_corner, road_piece
 
 STATUS_OK = 0
@@ -58,6 +58,49 @@ def _time_at(xb, cv, cs, s_target, ta, tb):
             return tn
         t = tn
     return t
+
+
+@nb.njit(cache=True)
+def _substep(p, fast, act, y, s, t, h, xb, cv, wheelbase, zf0, slope_f, sf0, zr0, slope_r, sr0):
+    """One RK4 step of length ``h`` from ``(y, s, t)`` on the road pieces given (the front's
+    ``z = zf0 + slope_f (x - sf0)``, the rear's likewise); returns the new state and ``s``."""
+    hh = 0.5 * h
+    v1 = ppval(xb, cv, t)
+    vm = ppval(xb, cv, t + hh)
+    v4 = ppval(xb, cv, t + h)
+    s2 = s + hh * v1
+    s3 = s + hh * vm
+    s4 = s + h * vm
+    r = rk4_step(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], h,
+                 zf0 + slope_f * (s - sf0), zf0 + slope_f * (s2 - sf0),
+                 zf0 + slope_f * (s3 - sf0), zf0 + slope_f * (s4 - sf0),
+                 slope_f * v1, slope_f * vm, slope_f * vm, slope_f * v4,
+                 zr0 + slope_r * (s - wheelbase - sr0), zr0 + slope_r * (s2 - wheelbase - sr0),
+                 zr0 + slope_r * (s3 - wheelbase - sr0), zr0 + slope_r * (s4 - wheelbase - sr0),
+                 slope_r * v1, slope_r * vm, slope_r * vm, slope_r * v4)  # fmt: skip
+    return r, s + h / 6.0 * (v1 + 4.0 * vm + v4)
+
+
+@nb.njit(inline="always", cache=True)
+def _stop_side(p, y0, y2, y4, y6, k):
+    """Which side of stop switch ``k`` (0/1 front jounce/rebound, 2/3 rear) the state is on."""
+    sth, _ = small_sin_cos(y2)
+    if k < 2:
+        d = y0 - p[L.L_F, 0] * sth - y4
+    else:
+        d = y0 + p[L.L_R, 0] * sth - y6
+    if k % 2 == 0:
+        return -d > p[L.STOP_JOUNCE, 0]
+    return d > p[L.STOP_REBOUND, 0]
+
+
+@nb.njit(inline="always", cache=True)
+def _stop_crossed(p, y, r):
+    """True when a step from ``y`` to ``r`` engages or releases a stop."""
+    for k in range(4):
+        if _stop_side(p, y[0], y[2], y[4], y[6], k) != _stop_side(p, r[0], r[2], r[4], r[6], k):
+            return True
+    return False
 
 
 @nb.njit(cache=True)
@@ -108,32 +151,36 @@ def integrate_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, d
             s_mid = 0.5 * (s + (c if hit else s_target))
             zf0, slope_f, sf0 = road_piece(s_mid, road)
             zr0, slope_r, sr0 = road_piece(s_mid - wheelbase, road)
-            hh = 0.5 * h
-            v1 = ppval(xb, cv, t)
-            vm = ppval(xb, cv, t + hh)
-            v4 = ppval(xb, cv, t + h)
-            s2 = s + hh * v1
-            s3 = s + hh * vm
-            s4 = s + h * vm
-            r = rk4_step(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7],
-                         h,
-                         zf0 + slope_f * (s - sf0), zf0 + slope_f * (s2 - sf0),
-                         zf0 + slope_f * (s3 - sf0), zf0 + slope_f * (s4 - sf0),
-                         slope_f * v1, slope_f * vm, slope_f * vm, slope_f * v4,
-                         zr0 + slope_r * (s - wheelbase - sr0),
-                         zr0 + slope_r * (s2 - wheelbase - sr0),
-                         zr0 + slope_r * (s3 - wheelbase - sr0),
-                         zr0 + slope_r * (s4 - wheelbase - sr0),
-                         slope_r * v1, slope_r * vm, slope_r * vm, slope_r * v4)  # fmt: skip
+            r, s_new = _substep(p, fast, act, y, s, t, h, xb, cv, wheelbase,
+                                zf0, slope_f, sf0, zr0, slope_r, sr0)  # fmt: skip
+            if act and _stop_crossed(p, y, r):
+                # a bump or rebound stop engages or lets go inside the step: the force's slope
+                # jumps there, so the step ends just past that instant (bisection on the step
+                # fraction) and RK4 keeps its order, as at the road's corners
+                lo, hi = 0.0, 1.0
+                for _ in range(48):
+                    mid = 0.5 * (lo + hi)
+                    rm, _ = _substep(p, fast, act, y, s, t, mid * h, xb, cv, wheelbase,
+                                     zf0, slope_f, sf0, zr0, slope_r, sr0)  # fmt: skip
+                    if _stop_crossed(p, y, rm):
+                        hi = mid
+                    else:
+                        lo = mid
+                if hi < 1.0:
+                    h = hi * h
+                    r, s_new = _substep(p, fast, act, y, s, t, h, xb, cv, wheelbase,
+                                        zf0, slope_f, sf0, zr0, slope_r, sr0)  # fmt: skip
+                    t_new = t + h
+                    hit = False
             for q in range(L.N_STATE):
                 y[q] = r[q]
-            s = s + h / 6.0 * (v1 + 4.0 * vm + v4)
+            s = s_new
             t = t_new
             if hit:
                 s = c
                 if c == cf and kind == 0 and n_sec < sec_t.shape[0]:
                     sec_t[n_sec] = t
-                    sec_v[n_sec] = v4
+                    sec_v[n_sec] = ppval(xb, cv, t)
                     for q in range(L.N_STATE):
                         sec_y[n_sec, q] = y[q]
                     n_sec += 1

@@ -50,7 +50,7 @@ def _spow(x, n, fast, fast_n):
     return math.copysign(ax**n, x)
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(cache=True)
 def _stop_table(p, j, x):
     """The stop's force (N, >= 0) at compression ``x > 0`` (m): cubic Hermite between the
     table's knots, linear beyond the last."""
@@ -71,7 +71,7 @@ def _stop_table(p, j, x):
             + (t3 - t2) * hx * p[L.STOP_M + i + 1, j])  # fmt: skip
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(cache=True)
 def _stop(p, j, d):
     """Bump- and rebound-stop force on the suspension (tension positive) at extension ``d``
     from the static position: a compression beyond ``stop_jounce`` pushes body and wheel
