@@ -286,3 +286,48 @@ def test_opencrg_profile_reads_the_wheel_track(tmp_path):
     assert R.make_road(**track.recipe).digest() == track.digest()
     with pytest.raises(ValueError, match="outside"):
         R.from_crg(str(path), v=2.0)
+
+
+# -- periodic roads of any shape ---------------------------------------------------------------
+
+
+def _paper_as_periodic(**kw):
+    f = rc.HumpField(**kw) if kw else rc.HumpField()
+    s = [0.0, f.a, f.S1 - f.a, f.S1, f.period]
+    z = [0.0, f.h, f.h, 0.0, 0.0]
+    return f, R.PeriodicRoad(s, z, f.n_humps, f.start)
+
+
+@pytest.mark.parametrize("kw", [{}, dict(h=0.03, S1=0.7, S2=0.45, a=0.12, n_humps=6, start=-0.8)])
+def test_a_periodic_profile_of_the_paper_trapezoid_is_the_hump_field(kw):
+    """The same road told two ways: the constant-speed kernels agree to rounding; the history
+    paths to 1e-8 (the profile has one more corner, at the end of a finite field, where a step
+    is split on flat road: a truncation-level difference)."""
+    field, periodic = _paper_as_periodic(**kw)
+    num = rc.Numerics(steps_per_period=256, transient=2.0, periods=12)
+    v = rc.kmh_to_ms(np.array([23.0, 54.2]))
+    a = rc.strobe_sweep(v, rc.Vehicle(), field, num)["section"].values
+    b = rc.strobe_sweep(v, rc.Vehicle(), periodic, num)["section"].values
+    np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.nanmax(np.abs(a)))
+    ha = rc.simulate_history(float(v[0]), rc.Vehicle(), field, num)
+    hb = rc.simulate_history(float(v[0]), rc.Vehicle(), periodic, num)
+    np.testing.assert_allclose(hb["state"].values, ha["state"].values, rtol=0,
+                               atol=1e-8 * np.max(np.abs(ha["state"].values)))  # fmt: skip
+    np.testing.assert_allclose(hb["section_time"].values, ha["section_time"].values, rtol=1e-13)
+
+
+def test_periodic_uk_humps_run_through_the_constant_speed_machinery():
+    road = R.periodic_preset("uk-round-top", spacing=20.0)
+    assert road.period == 20.0 and road.h == pytest.approx(0.075)
+    num = rc.Numerics(transient=120.0, periods=8)
+    ds = rc.strobe_sweep([rc.kmh_to_ms(30.0)], rc.Vehicle(), road, num)
+    sec = ds["section"].values[0]
+    assert int(ds["status"].values[0]) == 0
+    # a hump every 2.4 s; after 120 s (25 body decay times) the response is period-1
+    np.testing.assert_allclose(sec[1:], sec[:-1], rtol=0, atol=1e-10)
+    taller = road.replace(h=0.1)
+    assert taller.h == pytest.approx(0.1) and taller.period == road.period
+    with pytest.raises(ValueError, match="cannot change"):
+        road.replace(S1=2.0)
+    with pytest.raises(ValueError, match="no period"):
+        R._periodic.parse_periodic("iso8608:C")

@@ -60,7 +60,7 @@ def take_vehicle(kwargs: dict) -> Vehicle:
     from ridechaos.model._presets import vehicle_preset
 
     ctx = click.get_current_context(silent=True)
-    explicit = kwargs.pop("_explicit", set())
+    explicit = kwargs.get("_explicit", set())
     name = kwargs.pop("vehicle_name", "paper")
     changes = {}
     for fld in dataclasses.fields(Vehicle):
@@ -89,6 +89,11 @@ def road_options(f):
                      help="number of humps  [default: endless field]"),
         click.option("--start", type=float, default=0.0, show_default=True,
                      help="road coordinate of the front axle at t = 0 [m]"),
+        click.option("--road", "road_text", default=None,
+                     help="a periodic road of any hump shape instead of the paper's trapezoids: "
+                          "a preset repeated every spacing m (uk-round-top:spacing=40) or "
+                          "humps:shape=cosine,height=0.05,length=3,spacing=30 (docs/roads.md); "
+                          "--humps and --start still apply"),
     ]  # fmt: skip
     for opt in reversed(opts):
         f = opt(f)
@@ -118,9 +123,27 @@ def model_options(f):
 def take_model(kwargs: dict) -> tuple[Vehicle, HumpField, Numerics]:
     """Build (and so validate) the model from the flags; remove them from ``kwargs``."""
     vehicle = take_vehicle(kwargs)
-    road = HumpField(h=kwargs.pop("hump_height"), S1=kwargs.pop("hump_length"),
-                     S2=kwargs.pop("gap"), a=kwargs.pop("ramp"), n_humps=kwargs.pop("humps"),
-                     start=kwargs.pop("start"))  # fmt: skip
+    road_text = kwargs.pop("road_text", None)
+    shape = {k: kwargs.pop(k) for k in ("hump_height", "hump_length", "gap", "ramp")}
+    if road_text is not None:
+        from ridechaos.road._periodic import parse_periodic
+
+        ctx = click.get_current_context(silent=True)
+        explicit = kwargs.get("_explicit", set())
+        given = [k for k in shape if k in explicit or (ctx is not None and getattr(
+            ctx.get_parameter_source(k), "name", "") == "COMMANDLINE")]  # fmt: skip
+        if given:
+            raise click.UsageError(f"--road replaces the trapezoid flags; drop "
+                                   f"{', '.join('--' + g.replace('_', '-') for g in given)}")
+        try:
+            road = parse_periodic(road_text, kwargs.pop("humps"), kwargs.pop("start"))
+        except ValueError as exc:
+            raise click.BadParameter(str(exc), param_hint="--road") from None
+    else:
+        road = HumpField(h=shape["hump_height"], S1=shape["hump_length"], S2=shape["gap"],
+                         a=shape["ramp"], n_humps=kwargs.pop("humps"),
+                         start=kwargs.pop("start"))  # fmt: skip
+    kwargs.pop("_explicit", None)
     numerics = Numerics(steps_per_period=kwargs.pop("steps_per_period"),
                         transient=kwargs.pop("transient"), periods=kwargs.pop("periods"))
     return vehicle, road, numerics
@@ -131,7 +154,7 @@ _SECTIONS = {
     "vehicle": {**{f.name: f.name for f in dataclasses.fields(Vehicle) if f.name != "stop_table"},
                 "preset": "vehicle_name"},
     "road": {"h": "hump_height", "S1": "hump_length", "S2": "gap", "a": "ramp",
-             "n_humps": "humps", "start": "start"},
+             "n_humps": "humps", "start": "start", "road": "road_text"},
     "numerics": {"steps_per_period": "steps_per_period", "transient": "transient",
                  "periods": "periods"},
 }  # fmt: skip
@@ -169,7 +192,7 @@ def apply_config(path: str, kwargs: dict) -> None:
                 raise click.BadParameter(f"{path}: unknown key {section}.{key}; allowed: "
                                          f"{', '.join(_SECTIONS[section])}", param_hint="--config")
             name = _SECTIONS[section][key]
-            want = str if name in ("force_law", "vehicle_name") else int if name in (
+            want = str if name in ("force_law", "vehicle_name", "road_text") else int if name in (
                 "steps_per_period", "periods", "humps") else float  # fmt: skip
             ok = isinstance(value, want) or (want is float and isinstance(value, int))
             if isinstance(value, bool) or not ok:

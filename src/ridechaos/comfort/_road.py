@@ -19,7 +19,6 @@ from ridechaos.integrate._api import _pack_vehicles
 from ridechaos.integrate._roads import explain_divergence, road_runs, status_name
 from ridechaos.model import Vehicle
 from ridechaos.model._equations import forces_along
-from ridechaos.road import HumpField, RoadProfile
 
 MEASURES = ("a_w_seat", "vdv_seat", "mtvv_seat", "crest_factor_seat", "a_w_pitch",
             "a_v_total", "peak_body_acceleration_g", "dlc_front", "dlc_rear",
@@ -73,8 +72,6 @@ def ride_over_road(road, speeds, vehicle: Vehicle = Vehicle(), seat_offset: floa
                    settle: float = 2.0, record_rate: float = 500.0, progress=None):  # fmt: skip
     """Passes over ``road`` at each speed (m/s): ``(dataset of histories, list of measures)``;
     a diverged pass gets ``{"status": "diverged", "reason": ...}``."""
-    if not isinstance(road, RoadProfile | HumpField):
-        raise TypeError("road must be a RoadProfile or a HumpField")
     ds = road_runs(road, speeds, vehicle, settle=settle, record_rate=record_rate)
     rows = []
     for j in range(ds.sizes["speed"]):

@@ -10,9 +10,9 @@ corner at a hump's start is also a Poincaré-section event, so sections need no 
 
 import math
 
-import numba as nb
 import numpy as np
 
+from ridechaos._numba import nb
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import out_of_range, rk4_step, small_sin_cos
 from ridechaos.road._pieces import next_corner, road_piece

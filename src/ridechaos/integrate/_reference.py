@@ -7,11 +7,11 @@ every requested output time, and DOP853 integrates each smooth piece on its own.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from ridechaos._numba import nb
 from ridechaos.integrate._api import _pack_vehicles, constant_profile
 from ridechaos.integrate._numerics import Numerics
 from ridechaos.integrate._path import ppval

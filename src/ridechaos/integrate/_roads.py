@@ -28,7 +28,7 @@ from ridechaos.integrate._numerics import Numerics, Status
 from ridechaos.integrate._path import road_kernel
 from ridechaos.model import STATE_NAMES, STATE_UNITS, ActiveForces, Vehicle
 from ridechaos.model._equations import THETA_MAX, X_MAX
-from ridechaos.road import HumpField, RoadProfile
+from ridechaos.road import HumpField, PeriodicRoad, RoadProfile
 from ridechaos.units import ms_to_kmh
 
 
@@ -36,6 +36,11 @@ def road_extent(road) -> tuple[float, float, float]:
     """``(start, end, knot spacing)`` of a road in m; a hump field must have a number of humps."""
     if isinstance(road, RoadProfile):
         return road.start, road.end, road.spacing
+    if isinstance(road, PeriodicRoad):
+        if road.n_humps is None:
+            raise ValueError("an endless periodic road has no end: give a number of humps, or "
+                             "use the constant-speed sweep for its periodic motion")  # fmt: skip
+        return road.start, road.n_humps * road.period, float(np.min(np.diff(road.s)))
     if isinstance(road, HumpField):
         if road.n_humps is None:
             raise ValueError("an endless hump field has no end: give a number of humps, or use "

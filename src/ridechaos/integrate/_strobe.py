@@ -8,9 +8,9 @@ samples: it grows with trajectories x recorded periods, never with steps.
 
 import math
 
-import numba as nb
 import numpy as np
 
+from ridechaos._numba import nb
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import out_of_range, rk4_step
 

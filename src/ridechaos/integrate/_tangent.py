@@ -9,9 +9,9 @@ check) and counts the events of a period: damper direction switches and tyre lif
 
 import math
 
-import numba as nb
 import numpy as np
 
+from ridechaos._numba import nb
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import forces, out_of_range, small_sin_cos
 

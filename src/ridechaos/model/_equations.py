@@ -10,8 +10,7 @@ positive ``theta`` lowers the front.
 
 import math
 
-import numba as nb
-
+from ridechaos._numba import nb
 from ridechaos.model import _layout as L
 
 # Taylor coefficients of sin and cos; with terms to theta**15 / theta**16 the truncation error

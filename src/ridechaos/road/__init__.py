@@ -9,6 +9,7 @@ enveloping filter. The Numba functions ``road_piece`` and ``next_corner`` load o
 from ridechaos._lazy import lazy
 from ridechaos.road._envelope import ENVELOPES, Tyre, envelope, moving_average, rigid_disc, tandem_cam
 from ridechaos.road._humps import HumpField
+from ridechaos.road._periodic import PeriodicRoad, periodic_humps, periodic_preset
 from ridechaos.road._profile import RoadProfile
 from ridechaos.road._shapes import (
                                     ISO_CLASSES,
@@ -31,7 +32,8 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "next_corner": "ridechaos.road._pieces",
 })  # fmt: skip
 
-__all__ = ["HumpField", "RoadProfile", "Tyre", "ENVELOPES", "ISO_CLASSES", "PRESETS",
+__all__ = ["HumpField", "RoadProfile", "PeriodicRoad", "periodic_humps", "periodic_preset",
+           "Tyre", "ENVELOPES", "ISO_CLASSES", "PRESETS",
            "PRESET_HELP", "SHAPES", "envelope", "from_crg", "from_csv", "hump_shape", "humps", "iso8608",
            "iso8608_gd", "make_road", "moving_average", "parse_road", "preset", "rigid_disc",
            "tandem_cam", *_names]

@@ -127,11 +127,7 @@ class HumpField:
         """
         from ridechaos.road._pieces import road_piece
 
-        n = int(steps_per_period)
         lp = self.period
-        ds = lp / n
-        own = np.array([0.0, self.a, self.S1 - self.a, self.S1])
-        tol = 1e-9 * ds
         periodic = self.pack()
         periodic[4] = -1.0
 
@@ -140,30 +136,48 @@ class HumpField:
             z0, slope, s0 = road_piece(x - k * lp, periodic)
             return k, z0, slope, s0 + k * lp
 
-        def corners_in(lo, hi):
-            ks = np.arange(math.floor(lo / lp) - 1, math.floor(hi / lp) + 2)
-            c = (ks[:, None] * lp + own[None, :]).ravel()
-            return c[(c > lo + tol) & (c < hi - tol)]
+        own = np.array([0.0, self.a, self.S1 - self.a, self.S1])
+        return periodic_table(piece, own, lp, self.start, steps_per_period, wheelbase)
 
-        cols = {k: [] for k in ("frac", "zf", "sf", "zr", "sr", "foff", "roff")}
-        for j in range(n):
-            lo = self.start + j * ds
-            hi = lo + ds
-            inner = np.concatenate([corners_in(lo, hi), corners_in(lo - wheelbase, hi - wheelbase)
-                                    + wheelbase])  # fmt: skip
-            cuts = np.concatenate([[lo], np.unique(inner), [hi]])
-            for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True):
-                mid = 0.5 * (c0 + c1)
-                kf, z0, slope, s0 = piece(mid)
-                cols["frac"].append((c1 - c0) / ds)
-                cols["zf"].append(z0 + slope * (c0 - s0))
-                cols["sf"].append(slope)
-                cols["foff"].append(kf)
-                kr, z0, slope, s0 = piece(mid - wheelbase)
-                cols["zr"].append(z0 + slope * (c0 - wheelbase - s0))
-                cols["sr"].append(slope)
-                cols["roff"].append(kr)
-        table = {k: np.array(v, dtype=np.int64 if k.endswith("off") else float)
-                 for k, v in cols.items()}  # fmt: skip
-        table["ds"] = ds
-        return table
+
+def periodic_table(piece, own, lp: float, start: float, steps_per_period: int,
+                   wheelbase: float) -> dict:  # fmt: skip
+    """The constant-speed road table of any periodic piecewise-linear road.
+
+    ``piece(x) -> (period index, z0, slope, s0)`` gives the piece under ``x`` (``z = z0 +
+    slope (x - s0)``) of the endless road; ``own`` are the corners within one period
+    ``[0, lp)``. Each of the ``N`` steps of a period is split at the corners of the front and the
+    rear road (the rear one wheelbase behind) that fall inside it.
+    """
+    n = int(steps_per_period)
+    ds = lp / n
+    tol = 1e-9 * ds
+    own = np.asarray(own, dtype=float)
+
+    def corners_in(lo, hi):
+        ks = np.arange(math.floor(lo / lp) - 1, math.floor(hi / lp) + 2)
+        c = (ks[:, None] * lp + own[None, :]).ravel()
+        return c[(c > lo + tol) & (c < hi - tol)]
+
+    cols = {k: [] for k in ("frac", "zf", "sf", "zr", "sr", "foff", "roff")}
+    for j in range(n):
+        lo = start + j * ds
+        hi = lo + ds
+        inner = np.concatenate([corners_in(lo, hi), corners_in(lo - wheelbase, hi - wheelbase)
+                                + wheelbase])  # fmt: skip
+        cuts = np.concatenate([[lo], np.unique(inner), [hi]])
+        for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True):
+            mid = 0.5 * (c0 + c1)
+            kf, z0, slope, s0 = piece(mid)
+            cols["frac"].append((c1 - c0) / ds)
+            cols["zf"].append(z0 + slope * (c0 - s0))
+            cols["sf"].append(slope)
+            cols["foff"].append(kf)
+            kr, z0, slope, s0 = piece(mid - wheelbase)
+            cols["zr"].append(z0 + slope * (c0 - wheelbase - s0))
+            cols["sr"].append(slope)
+            cols["roff"].append(kr)
+    table = {k: np.array(v, dtype=np.int64 if k.endswith("off") else float)
+             for k, v in cols.items()}  # fmt: skip
+    table["ds"] = ds
+    return table

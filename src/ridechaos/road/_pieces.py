@@ -2,8 +2,9 @@
 
 import math
 
-import numba as nb
 import numpy as np
+
+from ridechaos._numba import nb
 
 
 @nb.njit(inline="always", cache=True)
@@ -30,6 +31,42 @@ def _profile_corner(s, road, tol):
     return xs[j], 1
 
 
+@nb.njit(inline="always", cache=True)
+def _periodic_piece(s, road):
+    """A periodic profile ``(-2, n_periods, L_p, n, s..., z...)``: flat outside its periods."""
+    nh, lp, n = road[1], road[2], int(road[3])
+    k = math.floor(s / lp)
+    if k < 0 or (nh >= 0 and k >= nh):
+        return 0.0, 0.0, s
+    xs = road[4:4 + n]
+    zs = road[4 + n:4 + 2 * n]
+    base = k * lp
+    i = np.searchsorted(xs, s - base, side="right") - 1
+    i = min(max(i, 0), n - 2)
+    return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), base + xs[i]
+
+
+@nb.njit(inline="always", cache=True)
+def _periodic_corner(s, road, tol):
+    """The next knot of a periodic profile beyond ``s + tol``; kind 0 at a period's start (a
+    section event, as a hump's start), 1 elsewhere."""
+    nh, lp, n = road[1], road[2], int(road[3])
+    xs = road[4:4 + n]
+    x = s + tol
+    k = math.floor(x / lp)
+    if k < 0:
+        return 0.0, 0
+    if nh >= 0 and k >= nh:
+        return math.inf, -1
+    base = k * lp
+    j = np.searchsorted(xs, x - base, side="right")
+    if j >= n - 1:  # the period's end is the next period's start
+        if nh >= 0 and k + 1 >= nh:
+            return base + lp, 1
+        return base + lp, 0
+    return base + xs[j], 0 if j == 0 else 1
+
+
 @nb.njit(cache=True)
 def road_piece(s, road):
     """The linear road piece under road coordinate ``s``.
@@ -38,6 +75,8 @@ def road_piece(s, road):
     corner belongs to the piece that starts there. ``road`` is ``HumpField.pack()`` or
     ``RoadProfile.pack()`` (first entry -1).
     """
+    if road[0] == -2.0:
+        return _periodic_piece(s, road)
     if road[0] < 0.0:
         return _profile_piece(s, road)
     h, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
@@ -62,6 +101,8 @@ def next_corner(s, road, tol):
     ``kind`` is 0 at a hump's start, 1 at the top of its ramp, 2 at the start of its fall,
     3 at its end; ``(inf, -1)`` when no corner lies ahead.
     """
+    if road[0] == -2.0:
+        return _periodic_corner(s, road, tol)
     if road[0] < 0.0:
         return _profile_corner(s, road, tol)
     _, s1, a, lp, nh = road[0], road[1], road[2], road[3], road[4]
