@@ -64,6 +64,7 @@ def main() -> None:
         print(f"pip install .            : {time.perf_counter() - t0:7.1f} s")
         env = dict(os.environ, PATH=f"{venv / 'bin'}:{os.environ['PATH']}")
         env.pop("NUMBA_CACHE_DIR", None)
+        env["XDG_CACHE_HOME"] = str(Path(tmp) / "cache")  # an empty kernel cache: a first run
         rc = str(venv / "bin" / "ridechaos")
         cmd = [rc, "simulate", "--speed", "54.2", "--json", "--no-files"]
         for label in ("first simulate --json", "second simulate --json"):

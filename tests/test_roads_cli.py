@@ -63,6 +63,18 @@ def test_ride_json_is_the_library_and_speeds_are_the_grid(tmp_path):
         assert (tmp_path / "o" / name).is_file(), name
 
 
+def test_ride_counts_stop_contacts_for_the_passenger_car():
+    """Over a tall cosine hump the passenger car rides onto its stops at 10 km/h: contact time
+    and a share of free travel above 1; the paper's car has no stops to touch."""
+    road = R.humps("cosine", 0.2, 3.0, count=1, run_in=2.0, run_out=2.0)
+    car = rc.vehicle_preset("passenger-car")
+    _, rows = ride_over_road(road, [rc.kmh_to_ms(10.0)], car)
+    r = rows[0]
+    assert r["stop_contact_s_front"] > 0 and r["travel_share_front"] > 1.0
+    _, rows = ride_over_road(road, [rc.kmh_to_ms(10.0)], rc.Vehicle())
+    assert rows[0]["stop_contact_s_front"] == 0.0 and rows[0]["travel_share_front"] is None
+
+
 def test_ride_over_a_csv_road_and_an_iso_road(tmp_path):
     f = tmp_path / "bump.csv"
     f.write_text("s_m,z_m\n0,0\n5,0\n5.5,0.04\n6,0\n20,0\n")

@@ -198,7 +198,9 @@ def ride(road_text, envelope, speeds, v_from, v_to, step, seat_offset, settle, r
         cols = ["speed_kmh", "status", "a_w_seat", "vdv_seat", "mtvv_seat", "crest_factor_seat",
                 "use_vdv", "a_w_pitch", "a_v_total", "peak_body_acceleration_g", "dlc_front",
                 "dlc_rear", "min_load_ratio_front", "min_load_ratio_rear", "lift_off_s_front",
-                "lift_off_s_rear", "compression_max_m", "extension_max_m", "reason"]  # fmt: skip
+                "lift_off_s_rear", "stop_contact_s_front", "stop_contact_s_rear",
+                "travel_share_front", "travel_share_rear", "compression_max_m",
+                "extension_max_m", "reason"]  # fmt: skip
         with atomic_path(folder / "ride.csv") as tmp, open(tmp, "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
             w.writeheader()

@@ -51,6 +51,11 @@ def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) 
     d_r = y[:, 0] + vehicle.l_r * np.sin(th) - y[:, 6]
     d = np.stack([d_f, d_r], axis=1)
     total = math.hypot(seat["a_w"], PITCH_FACTOR * pitch["a_w"])
+    # stop contacts and the share of the free travel used (free: up to the stops' clearances)
+    jounce = np.max(-d, axis=0)
+    rebound = np.max(d, axis=0)
+    on_stop = (-d > vehicle.stop_jounce) | (d > vehicle.stop_rebound)
+    share = np.maximum(jounce / vehicle.stop_jounce, rebound / vehicle.stop_rebound)
     return {
         "a_w_seat": seat["a_w"], "vdv_seat": seat["vdv"], "mtvv_seat": seat["mtvv"],
         "crest_factor_seat": seat["crest_factor"], "use_vdv": seat["use_vdv"],
@@ -62,6 +67,10 @@ def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) 
         "min_load_ratio_rear": float(np.min(ratio[:, 1])),
         "lift_off_s_front": float(np.sum(load[:, 0] <= 0.0) / fs),
         "lift_off_s_rear": float(np.sum(load[:, 1] <= 0.0) / fs),
+        "stop_contact_s_front": float(np.sum(on_stop[:, 0]) / fs),
+        "stop_contact_s_rear": float(np.sum(on_stop[:, 1]) / fs),
+        "travel_share_front": float(share[0]) if vehicle.has_stops else None,
+        "travel_share_rear": float(share[1]) if vehicle.has_stops else None,
         "compression_max_m": float(max(0.0, -np.min(d))),
         "extension_max_m": float(max(0.0, np.max(d))),
         "record_s": float(t[-1] - t[0]),
