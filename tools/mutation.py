@@ -42,7 +42,7 @@ DEFAULT_TESTS = [
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
     "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py", "tests/test_cli.py",
     "tests/test_cli_analysis.py", "tests/test_roads.py",
-    "tests/test_vehicle.py",
+    "tests/test_vehicle.py", "tests/test_plan.py",
 ]  # fmt: skip
 
 
@@ -94,8 +94,8 @@ MUTANTS = [
     Mutant("M13", "road", "road/_humps.py", "kr, z0, slope, s0 = piece(mid - wheelbase)",
            "kr, z0, slope, s0 = piece(mid + wheelbase)",
            "constant-speed table: rear axle leads the front (the paper's t + dt)"),
-    Mutant("M14", "road", "road/_humps.py", "            lo = self.start + j * ds",
-           "            lo = j * ds", "constant-speed table ignores the start position"),
+    Mutant("M14", "road", "road/_humps.py", "        lo = start + j * ds",
+           "        lo = j * ds", "constant-speed table ignores the start position"),
     Mutant("M15", "road", "integrate/_strobe.py", "    if nh >= 0 and m >= nh:",
            "    if nh >= 0 and m > nh:", "constant-speed kernel: one hump too many"),
     Mutant("M16", "road", "road/_pieces.py", "        return h, -h / a, base + s1 - a",
@@ -168,6 +168,11 @@ MUTANTS = [
            "        if True:", "--vehicle preset overridden by the paper's flag defaults"),
     Mutant("M40", "integrate", "integrate/_path.py", "if act and _stop_crossed(p, y, r):",
            "if False and _stop_crossed(p, y, r):", "steps not split where a stop engages"),
+    Mutant("M41", "plan", "plan/_planner.py",
+           "        ok &= np.abs(vj**2 - vi**2) / (2 * ds[k]) <= a_max * (1 + 1e-9)\n",
+           "", "planner ignores the acceleration limit between stretches"),
+    Mutant("M42", "plan", "plan/_planner.py", "    tau = 2 * a_max / jerk_max",
+           "    tau = a_max / jerk_max", "jerk smoothing over half the window it needs"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -39,6 +39,12 @@ COMMANDS = {
              "Passes over a road at constant speeds: ISO 2631-1 comfort (a_w, VDV, MTVV, crest "
              "factor), road holding (dynamic load coefficient, smallest tyre load, time off the "
              "road), peak body acceleration and suspension travel, per speed, with figures."),
+    "plan": ("ridechaos.cli._plan", "plan",
+             "The speed profile to drive over a road: minimum travel time plus weighted "
+             "discomfort, within the speed, acceleration and jerk limits, with the body's peak "
+             "acceleration, the tyre loads and the bump stops kept in bounds, found by dynamic "
+             "programming over the batched nonlinear simulation and checked by one continuous "
+             "simulation of the whole pass."),
     "info": ("ridechaos.cli._info", "info",
              "What made a ridechaos file: kind, version, git revision, time, configuration."),
     "config": ("ridechaos.cli._info", "config",

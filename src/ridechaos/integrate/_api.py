@@ -249,10 +249,14 @@ def _profile_arrays(profile: SpeedProfile):
 
 
 def _pass_step(profile, road, numerics):
+    if road.period is None:  # a road profile: one step per knot spacing, at most 1 ms
+        return min(1e-3, road.spacing / profile.v_max)
     return road.period / (profile.v_max * numerics.steps_per_period)
 
 
 def _max_sections(profile, road):
+    if road.period is None:  # a road profile has no hump starts
+        return 1
     travel = float(profile.position(profile.duration))
     n = math.floor((road.start + travel) / road.period) - math.floor(road.start / road.period) + 2
     if road.n_humps is not None:
@@ -371,7 +375,7 @@ def simulate_history(profile: SpeedProfile | float, vehicle: Vehicle = Vehicle()
     k = _max_sections(profile, road)
     st_, sv_, sy_ = np.full(k, np.nan), np.full(k, np.nan), np.full((k, 8), np.nan)
     final = np.full(8, np.nan)
-    tol = 1e-9 * road.period / numerics.steps_per_period
+    tol = 1e-9 * (road.spacing if road.period is None else road.period / numerics.steps_per_period)
     status, nh, ns = integrate_one(y, p.T.copy(), fast, act, road.pack(), vehicle.wheelbase,
                                    float(road.start), xb, cv, cs, t_end, dt, tol, decimate,
                                    ht, hs, hv, hy, st_, sv_, sy_, final)  # fmt: skip

@@ -71,3 +71,44 @@ def plot_ride(rows, road, title: str | None = None):
     sub = f"; left the physical range at {', '.join(f'{b:g}' for b in bad)} km/h" if bad else ""
     fig.suptitle((title or f"passes over {road.name}") + sub, fontsize=10)
     return fig
+
+
+def plot_plan(plan: dict, road, title: str | None = None):
+    """Road, planned speed with its limit, body acceleration and tyre load along the road."""
+    import matplotlib.pyplot as plt
+
+    from ridechaos.units import ms_to_kmh
+
+    fig, axes = plt.subplots(4, 1, figsize=(10, 8.6), sharex=True, constrained_layout=True)
+    ax = axes[0]
+    ax.plot(road.s, 1e3 * road.z, color="0.3", lw=0.9)
+    ax.set_ylabel("road [mm]")
+    ax = axes[1]
+    ax.plot(plan["s"], ms_to_kmh(plan["v"]), color="tab:blue", label="planned (smoothed)")
+    ax.plot(plan["boundaries_m"], plan["boundary_speed_kmh"], ".", ms=3, color="tab:cyan",
+            label="grid optimum")  # fmt: skip
+    ax.axhline(plan["limits"]["v_max_kmh"], color="tab:red", lw=0.8, ls="--", label="limit")
+    ax.set_ylabel("speed [km/h]")
+    ax.legend(fontsize=8, loc="lower left")
+    trace = plan.get("trace")
+    lim = plan["limits"]
+    if trace is not None:
+        ax = axes[2]
+        ax.plot(trace["s"], trace["a_body"] / 9.81, lw=0.7, color="tab:green")
+        for sgn in (1, -1):
+            ax.axhline(sgn * lim["peak_accel_g"], color="tab:red", lw=0.8, ls="--")
+        ax.set_ylabel("body accel. [g]")
+        ax = axes[3]
+        ax.plot(trace["s"], trace["load_ratio"][:, 0], lw=0.7, label="front")
+        ax.plot(trace["s"], trace["load_ratio"][:, 1], lw=0.7, label="rear")
+        ax.axhline(lim["min_load_ratio"], color="tab:red", lw=0.8, ls="--")
+        ax.set_ylabel("F_z / F_static")
+        ax.legend(fontsize=8, loc="lower left")
+    axes[-1].set_xlabel("front axle position s [m]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fin = plan.get("final", {})
+    sub = (f"; {fin['time_s']:.1f} s, a_w {fin['a_w_seat']:.2f} m/s^2, VDV "
+           f"{fin['vdv_seat']:.2f}" if fin.get("status") == "ok" else "")  # fmt: skip
+    axes[0].set_title((title or f"speed plan over {road.name}") + sub, fontsize=10)
+    return fig

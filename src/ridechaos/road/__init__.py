@@ -22,6 +22,7 @@ from ridechaos.road._shapes import (
                                     humps,
                                     iso8608,
                                     iso8608_gd,
+                                    join,
                                     make_road,
                                     parse_road,
                                     preset,
@@ -35,5 +36,5 @@ __getattr__, __dir__, _names = lazy(__name__, {
 __all__ = ["HumpField", "RoadProfile", "PeriodicRoad", "periodic_humps", "periodic_preset",
            "Tyre", "ENVELOPES", "ISO_CLASSES", "PRESETS",
            "PRESET_HELP", "SHAPES", "envelope", "from_crg", "from_csv", "hump_shape", "humps", "iso8608",
-           "iso8608_gd", "make_road", "moving_average", "parse_road", "preset", "rigid_disc",
+           "iso8608_gd", "join", "make_road", "moving_average", "parse_road", "preset", "rigid_disc",
            "tandem_cam", *_names]

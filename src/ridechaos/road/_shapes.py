@@ -270,6 +270,24 @@ def from_crg(path: str, v: float = 0.0, du: float | None = None,
     return RoadProfile(u - u[0], z - z[0], start, f"OpenCRG {path} at v = {v:g} m", recipe)
 
 
+def join(*roads: RoadProfile, name: str | None = None) -> RoadProfile:
+    """Roads one after another: each starts where the previous one ends (its own first knot
+    moved there, heights shifted to continue from the previous end height)."""
+    if not roads:
+        raise ValueError("join needs at least one road")
+    s_parts, z_parts = [roads[0].s], [roads[0].z]
+    end, level = roads[0].end, roads[0].z[-1]
+    for r in roads[1:]:
+        s_parts.append(r.s[1:] - r.s[0] + end)
+        z_parts.append(r.z[1:] - r.z[0] + level)
+        end = s_parts[-1][-1]
+        level = z_parts[-1][-1]
+    recipe = {"kind": "join", "parts": [r.recipe or {"kind": "knots", "s": r.s.tolist(),
+                                                     "z": r.z.tolist()} for r in roads]}
+    return RoadProfile(np.concatenate(s_parts), np.concatenate(z_parts), roads[0].start,
+                       name or " + ".join(r.name for r in roads), recipe)
+
+
 def make_road(kind: str, envelope: dict | None = None, **kw) -> RoadProfile:
     """Rebuild a road from its ``recipe`` (with its enveloping filter, if any)."""
     road = _make(kind, **kw)
@@ -298,6 +316,10 @@ def _make(kind: str, **kw) -> RoadProfile:
         return from_csv(kw["path"], kw.get("start"))
     if kind == "crg":
         return from_crg(kw["path"], kw["v"], kw["du"], kw.get("start"))
+    if kind == "knots":
+        return RoadProfile(kw["s"], kw["z"])
+    if kind == "join":
+        return join(*(make_road(**part) for part in kw["parts"]))
     raise ValueError(f"unknown road kind {kind!r}; allowed: humps, preset, iso8608, csv, crg")
 
 

@@ -1,0 +1,154 @@
+"""``ridechaos plan``: the speed profile to drive over a road."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import click
+
+from ridechaos.io._files import atomic_path, check_writable, write_text
+
+from ._options import apply_config, take_vehicle, vehicle_options
+from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
+
+
+@click.command()
+@click.option("--road", "road_text", default="uk-round-top:count=3,spacing=60,run_in=100",
+              show_default=True, help=ROAD_HELP)
+@click.option("--envelope", type=click.Choice(ENVELOPE_CHOICES), default="point",
+              show_default=True, help="tyre enveloping model for the road")
+@click.option("--v-max", type=float, default=50.0, show_default=True, help="speed limit [km/h]")
+@click.option("--v-min", type=float, default=5.0, show_default=True,
+              help="lowest speed of the grid [km/h]")
+@click.option("--v-start", type=float, default=None,
+              help="speed at the road's start [km/h]  [default: free]")
+@click.option("--a-max", type=float, default=2.0, show_default=True,
+              help="largest longitudinal acceleration or deceleration [m/s^2]")
+@click.option("--jerk-max", type=float, default=2.5, show_default=True,
+              help="largest longitudinal jerk [m/s^3]")
+@click.option("--peak-accel", type=float, default=0.5, show_default=True,
+              help="largest vertical body acceleration [g]")
+@click.option("--min-load", type=float, default=0.0, show_default=True,
+              help="tyre load must stay above this fraction of its static value (0: no lift-off)")
+@click.option("--allow-stops", is_flag=True, help="allow bump-stop contact")
+@click.option("--time-weight", type=float, default=1.0, show_default=True,
+              help="weight of travel time against the seat's weighted acceleration energy "
+                   "[m^2/s^4]")
+@click.option("--ds", type=float, default=2.5, show_default=True, help="stretch length [m]")
+@click.option("--dv", type=float, default=1.25, show_default=True, help="speed step [km/h]")
+@click.option("--no-compare", is_flag=True,
+              help="skip the comparison with constant speeds and the braking recipe")
+@click.option("--out", type=click.Path(file_okay=False), default="ridechaos-out/plan",
+              show_default=True, help="folder for plan.csv, speed_table.csv, plan.json, plan.png")
+@click.option("--no-files", is_flag=True, help="write nothing; only print")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+@vehicle_options
+@click.option("--config", "config_file", type=click.Path(dir_okay=False), default=None,
+              help="TOML file with a [vehicle] table (and a [plan] table); flags win")
+def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel, min_load,
+         allow_stops, time_weight, ds, dv, no_compare, out, no_files, as_json, config_file,
+         **vehicle_kw):  # fmt: skip
+    """The speed profile to drive over a road: minimum travel time plus weighted discomfort,
+    within the speed, acceleration and jerk limits, with the body's peak acceleration, the tyre
+    loads and the bump stops kept in bounds, found by dynamic programming over the batched
+    nonlinear simulation and checked by one continuous simulation of the whole pass."""
+    from ridechaos.plan import NoAdmissiblePlan, PlanGrid, PlanLimits, plan_speed
+
+    kw = dict(vehicle_kw)
+    if config_file is not None:
+        kw.update(road_text=road_text, v_max=v_max, a_max=a_max, jerk_max=jerk_max,
+                  time_weight=time_weight, out=out)  # fmt: skip
+        apply_config(config_file, kw)
+        road_text, v_max, a_max = kw["road_text"], kw["v_max"], kw["a_max"]
+        jerk_max, time_weight, out = kw["jerk_max"], kw["time_weight"], kw["out"]
+    try:
+        vehicle = take_vehicle(kw)
+        limits = PlanLimits(v_max, v_min, a_max, jerk_max, peak_accel, min_load, allow_stops)
+        grid = PlanGrid(ds, dv)
+    except ValueError as exc:
+        raise click.UsageError(str(exc)) from None
+    if not (math.isfinite(time_weight) and time_weight > 0):
+        raise click.BadParameter(f"must be > 0, got {time_weight}", param_hint="--time-weight")
+    if v_start is not None and not (v_min <= v_start <= v_max):
+        raise click.BadParameter(f"must lie within --v-min..--v-max ({v_min:g}..{v_max:g} km/h)"
+                                 f", got {v_start:g}", param_hint="--v-start")  # fmt: skip
+    _, road = _road(road_text, envelope)
+    if not no_files:
+        check_writable(out)
+    try:
+        res = plan_speed(road, vehicle, limits, grid, time_weight, v_start)
+    except NoAdmissiblePlan as exc:
+        raise click.UsageError(str(exc)) from None
+    summary = _summary(res, road)
+    if not no_compare:
+        from ridechaos.plan._compare import best_constant, compare
+
+        best = best_constant(road, vehicle, limits, grid, time_weight)
+        summary["comparison"] = compare(road, vehicle, res, limits, best)
+    summary["configuration"] = {"vehicle": vehicle.to_dict(), "road": road.to_dict(),
+                                "envelope": envelope}  # fmt: skip
+    if not no_files:
+        from ridechaos.plot import save_figure
+        from ridechaos.plot._roads import plot_plan
+        from ridechaos.units import ms_to_kmh
+
+        folder = Path(out)
+        folder.mkdir(parents=True, exist_ok=True)
+        with atomic_path(folder / "plan.csv") as tmp, open(tmp, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["s_m", "v_kmh", "t_s", "a_x"])
+            for row in zip(res["s"], ms_to_kmh(res["v"]), res["t"], res["a_x"], strict=True):
+                w.writerow([f"{x:.6g}" for x in row])
+        with atomic_path(folder / "speed_table.csv") as tmp, open(tmp, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["t_s", "v_kmh"])
+            for tt, vv in zip(res["t"][::10], ms_to_kmh(res["v"][::10]), strict=True):
+                w.writerow([f"{tt:.6g}", f"{vv:.6g}"])
+        files = [folder / "plan.csv", folder / "speed_table.csv"]
+        files += save_figure(plot_plan(res, road), folder / "plan")
+        summary["files"] = [str(f) for f in files] + [str(folder / "plan.json")]
+        write_text(folder / "plan.json", json.dumps(_clean(summary), indent=1))
+    if as_json:
+        click.echo(json.dumps(_clean(summary)))
+    else:
+        fin = summary["final"]
+        click.echo(f"plan over {road.name}: {fin.get('time_s', float('nan')):.2f} s, "
+                   f"{summary['grid']['stretches']} stretches x {summary['grid']['speeds']} "
+                   f"speeds, {summary['repairs']} repair(s); constraints hold: "
+                   f"{fin.get('all_constraints_hold')}")  # fmt: skip
+        for r in summary.get("comparison", []):
+            if r["status"] == "ok":
+                click.echo(f"  {r['strategy']:48s} {r['time_s']:7.2f} s  a_w {r['a_w']:.3f}  "
+                           f"VDV {r['vdv']:.3f}  peak {r['peak_g']:.3f} g  min load "
+                           f"{r['min_load_ratio']:.2f}  {'ok' if r['constraints_hold'] else 'breaks ' + ', '.join(r['broken'])}")  # noqa: E501
+            else:
+                click.echo(f"  {r['strategy']:48s} {r['status']}: {r.get('reason', '')}")
+        for f in summary.get("files", []):
+            click.echo(f"wrote {f}")
+    return 0
+
+
+def _summary(res, road) -> dict:
+    from ridechaos.units import ms_to_kmh
+
+    fin = {k: v for k, v in res["final"].items()}
+    active = res["active"]
+    runs, start = [], 0
+    for k in range(1, len(active) + 1):
+        if k == len(active) or active[k] != active[start]:
+            runs.append({"from_m": float(res["boundaries_m"][start]),
+                         "to_m": float(res["boundaries_m"][k]), "active": active[start]})
+            start = k
+    return {
+        "road": road.name, "final": fin, "grid_time_s": res["grid_time_s"],
+        "grid_cost": res["grid_cost"], "repairs": res["repairs"],
+        "grid": {"ds_m": res["grid"]["ds"], "dv_kmh": res["grid"]["dv_kmh"],
+                 "stretches": len(active), "speeds": int(len(res["speeds_kmh"]))},
+        "limits": res["limits"], "time_weight": res["time_weight"],
+        "speed_kmh_min": float(ms_to_kmh(res["v"].min())),
+        "speed_kmh_max": float(ms_to_kmh(res["v"].max())),
+        "active_constraints": runs,
+    }  # fmt: skip

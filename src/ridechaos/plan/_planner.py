@@ -1,0 +1,353 @@
+"""The speed profile an autonomous vehicle should drive over a road.
+
+Formulation (``docs/planning.md``). Along the road the planner chooses the speeds ``v_k`` at the
+boundaries of stretches ``Delta s`` long; between two boundaries the acceleration is constant.
+It minimises
+
+    J = w_t T + D,    D = integral of a_w(t)^2 dt  (m^2/s^3)
+
+(travel time ``T`` weighted by ``w_t``, and the frequency-weighted (ISO 2631-1 Wk) seat
+acceleration's energy), subject to ``v <= v_limit``, ``|a_x| <= a_max``, and on every stretch:
+peak vertical body acceleration below a limit, tyre load never below a fraction of its static
+value, no bump-stop contact.
+
+Solver: the batched nonlinear kernel drives the whole road at every speed of the grid; each
+stretch's cost and admissibility at each speed come from those passes (the samples while the
+front axle is on the stretch, plus the wheelbase's lag for the rear). Dynamic programming over
+(stretch boundary, speed) finds the optimum on that grid, exactly. The grid profile is then
+smoothed to the jerk limit (a centred moving average of the speed over ``2 a_max / j_max``
+seconds, which bounds the jerk by construction and never raises the speed above its window's
+maximum), and one continuous simulation of the whole smoothed pass (variable speed, the real
+kernel) gives the reported figures and checks every constraint at every sample.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ridechaos.model import Vehicle
+from ridechaos.units import kmh_to_ms, ms_to_kmh
+
+
+@dataclass(frozen=True)
+class PlanLimits:
+    """What a plan must respect. Speeds in km/h, the rest SI."""
+
+    v_max_kmh: float = 50.0
+    v_min_kmh: float = 5.0
+    a_max: float = 2.0
+    jerk_max: float = 2.5
+    peak_accel_g: float = 0.5
+    min_load_ratio: float = 0.0
+    allow_stops: bool = False
+
+    def __post_init__(self):
+        for name in ("v_max_kmh", "v_min_kmh", "a_max", "jerk_max", "peak_accel_g"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if self.v_min_kmh >= self.v_max_kmh:
+            raise ValueError(f"v_min_kmh ({self.v_min_kmh:g}) must be below v_max_kmh "
+                             f"({self.v_max_kmh:g})")  # fmt: skip
+        if not (math.isfinite(self.min_load_ratio) and 0 <= self.min_load_ratio < 1):
+            raise ValueError(f"min_load_ratio must be in [0, 1), got {self.min_load_ratio!r}")
+
+
+@dataclass(frozen=True)
+class PlanGrid:
+    """The grid the optimum is found on: stretch length (m), speed step (km/h), the weighted
+    acceleration's sample rate (Hz)."""
+
+    ds: float = 2.5
+    dv_kmh: float = 1.25
+    record_rate: float = 200.0
+
+    def __post_init__(self):
+        for name in ("ds", "dv_kmh", "record_rate"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+
+
+class NoAdmissiblePlan(ValueError):
+    """No speed profile on the grid satisfies the limits."""
+
+
+def stretch_table(road, vehicle: Vehicle, limits: PlanLimits, grid: PlanGrid):
+    """Cost and admissibility of every stretch at every grid speed, from batched constant-speed
+    passes: ``(s_edges, speeds_ms, energy[k, i], admissible[k, i], why[k, i])``."""
+    from ridechaos.comfort._iso2631 import weighted_signal
+    from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.integrate._roads import road_runs
+    from ridechaos.model._equations import forces_along
+
+    n_v = int(math.floor((limits.v_max_kmh - limits.v_min_kmh) / grid.dv_kmh + 1e-9)) + 1
+    kmh = limits.v_min_kmh + grid.dv_kmh * np.arange(n_v)
+    if kmh[-1] < limits.v_max_kmh - 1e-9:
+        kmh = np.append(kmh, limits.v_max_kmh)
+    v = kmh_to_ms(kmh)
+    s0, s1 = road.start, road.end + vehicle.wheelbase
+    n_k = max(1, int(math.ceil((s1 - s0) / grid.ds - 1e-9)))
+    edges = s0 + grid.ds * np.arange(n_k + 1)
+    ds = road_runs(road, v, vehicle, settle=0.0, record_rate=grid.record_rate)
+    p, fast, act = _pack_vehicles(vehicle, 1, None)
+    w_f, w_r = vehicle.static_loads
+    static = np.array([w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g])
+    energy = np.zeros((n_k, v.size))
+    peak = np.zeros((n_k, v.size))
+    low = np.full((n_k, v.size), np.inf)
+    stop = np.zeros((n_k, v.size), dtype=bool)
+    ok_run = ds["status"].values == 0
+    fs = grid.record_rate
+    wb = vehicle.wheelbase
+    for i in range(v.size):
+        n = int(ds["n_samples"].values[i])
+        y = ds["state"].values[i, :n]
+        s = ds["position"].values[i, :n]
+        if not ok_run[i]:
+            continue
+        out = np.empty((n, 6))
+        args = [road.height(s), road.slope(s) * v[i], road.height(s - wb), road.slope(s - wb) * v[i]]
+        forces_along(np.ascontiguousarray(p.T), fast, act, np.ascontiguousarray(y),
+                     *(np.ascontiguousarray(a, dtype=float) for a in args), out)  # fmt: skip
+        th, om = y[:, 2], y[:, 3]
+        a_seat = out[:, 4] - 0.4 * (np.cos(th) * out[:, 5] - np.sin(th) * om**2)
+        aw = weighted_signal(a_seat, fs, "Wk", pad=True)
+        load = out[:, 2:4] if vehicle.force_law == "preloaded" else out[:, 2:4] + static
+        ratio = np.min(load / static, axis=1)
+        d_f = y[:, 0] - vehicle.l_f * np.sin(th) - y[:, 4]
+        d_r = y[:, 0] + vehicle.l_r * np.sin(th) - y[:, 6]
+        on_stop = ((-d_f > vehicle.stop_jounce) | (d_f > vehicle.stop_rebound)
+                   | (-d_r > vehicle.stop_jounce) | (d_r > vehicle.stop_rebound))  # fmt: skip
+        k = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, n_k - 1)
+        energy[:, i] = np.bincount(k, aw * aw / fs, minlength=n_k)
+        np.maximum.at(peak[:, i], k, np.abs(out[:, 4]) / vehicle.g)
+        np.minimum.at(low[:, i], k, ratio)
+        np.logical_or.at(stop[:, i], k, on_stop)
+    # the body rings on after a hump: a stretch's verdict holds for the stretch before it too
+    # (the speed there is what carries the car onto the hump)
+    bad_peak = peak > limits.peak_accel_g
+    bad_load = low <= limits.min_load_ratio
+    bad_stop = stop & (not limits.allow_stops)
+    bad = bad_peak | bad_load | bad_stop | ~ok_run[None, :]
+    why = np.where(~ok_run[None, :], "diverged", np.where(bad_stop, "stop contact", np.where(
+        bad_load, "tyre load", np.where(bad_peak, "peak acceleration", ""))))  # fmt: skip
+    return edges, v, energy, ~bad, why
+
+
+def dp_plan(edges, v, energy, admissible, time_weight: float, a_max: float, v_limit,
+            v_start=None):  # fmt: skip
+    """The optimal boundary speeds on the grid: ``(speed index per boundary, cost, time)``.
+
+    ``v_limit[k]`` (m/s) bounds the speed on stretch ``k``; ``v_start`` (m/s) fixes the first
+    boundary's speed to the nearest grid speed (default: free)."""
+    n_k, n_v = energy.shape
+    ds = np.diff(edges)
+    inf = np.inf
+    cost = np.full(n_v, inf)
+    if v_start is None:
+        cost[:] = 0.0
+    else:
+        cost[int(np.argmin(np.abs(v - v_start)))] = 0.0
+    back = np.zeros((n_k, n_v), dtype=np.int64)
+    vi, vj = v[:, None], v[None, :]
+    for k in range(n_k):
+        ok = admissible[k][:, None] & admissible[k][None, :]
+        ok &= (vi <= v_limit[k] + 1e-9) & (vj <= v_limit[k] + 1e-9)
+        ok &= np.abs(vj**2 - vi**2) / (2 * ds[k]) <= a_max * (1 + 1e-9)
+        step = time_weight * 2 * ds[k] / (vi + vj) + 0.5 * (energy[k][:, None] + energy[k][None, :])
+        total = np.where(ok, cost[:, None] + step, inf)
+        back[k] = np.argmin(total, axis=0)
+        cost = total[back[k], np.arange(n_v)]
+    if not np.any(np.isfinite(cost)):
+        return None, inf, inf
+    j = int(np.argmin(cost))
+    path = [j]
+    for k in range(n_k - 1, -1, -1):
+        path.append(int(back[k][path[-1]]))
+    path = np.array(path[::-1])
+    vb = v[path]
+    t = float(np.sum(2 * ds / (vb[:-1] + vb[1:])))
+    return path, float(cost[j]), t
+
+
+def smooth_profile(edges, vb, a_max: float, jerk_max: float, dt: float = 0.01):
+    """The boundary speeds as ``(t, s, v, a)`` on a time grid, smoothed to the jerk limit."""
+    ds = np.diff(edges)
+    acc = (vb[1:] ** 2 - vb[:-1] ** 2) / (2 * ds)
+    dur = 2 * ds / (vb[:-1] + vb[1:])
+    tb = np.concatenate([[0.0], np.cumsum(dur)])
+    t = np.arange(0.0, tb[-1] + dt / 2, dt)
+    k = np.clip(np.searchsorted(tb, t, side="right") - 1, 0, ds.size - 1)
+    v = vb[k] + acc[k] * (t - tb[k])
+    tau = 2 * a_max / jerk_max
+    m = max(1, int(round(tau / dt)))
+    if m > 1:
+        pad = np.concatenate([np.full(m, v[0]), v, np.full(m, v[-1])])
+        c = np.concatenate([[0.0], np.cumsum(pad)])
+        half = m // 2
+        v = (c[m + half + 1: m + half + 1 + t.size] - c[half + 1: half + 1 + t.size]) / m
+    a = np.gradient(v, dt)
+    s = edges[0] + np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * dt)])
+    return t, s, v, a
+
+
+def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decimate=None):
+    """One continuous simulation of a speed history ``v(t)`` (m/s) over the road: the measures
+    and the check of every constraint at every sample."""
+    from ridechaos.comfort._road import pass_measures
+    from ridechaos.integrate import Numerics, simulate_history
+    from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.model._equations import forces_along
+    from ridechaos.speed import SpeedTable
+
+    prof = SpeedTable(t=tuple(t), v=tuple(np.maximum(v, 0.05)))
+    dt = min(1e-3, road.spacing / float(np.max(v)))
+    dec = record_decimate or max(1, int(round(0.002 / dt)))
+    hist = simulate_history(prof, vehicle, road, Numerics(), decimate=dec)
+    status = hist.attrs["status"]
+    th = hist["time"].values
+    y = hist["state"].values
+    s = hist["position"].values
+    vv = hist["speed"].values
+    out = {"status": status, "time_s": float(prof.duration)}
+    if status != "ok":
+        from ridechaos.integrate._roads import explain_divergence
+
+        out["reason"] = explain_divergence(th, y)
+        return out, None
+    m = pass_measures(th, y, s, vv, vehicle, road)
+    p, fast, act = _pack_vehicles(vehicle, 1, None)
+    wb = vehicle.wheelbase
+    f = np.empty((s.size, 6))
+    args = [road.height(s), road.slope(s) * vv, road.height(s - wb), road.slope(s - wb) * vv]
+    forces_along(np.ascontiguousarray(p.T), fast, act, np.ascontiguousarray(y),
+                 *(np.ascontiguousarray(a, dtype=float) for a in args), f)  # fmt: skip
+    w_f, w_r = vehicle.static_loads
+    static = np.array([w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g])
+    load = f[:, 2:4] if vehicle.force_law == "preloaded" else f[:, 2:4] + static
+    acc_t = np.gradient(v, t)
+    jerk = np.gradient(acc_t, t)
+    checks = {
+        "speed_limit": bool(np.all(ms_to_kmh(v) <= limits.v_max_kmh + 1e-6)),
+        "acceleration": bool(np.all(np.abs(acc_t) <= limits.a_max * 1.001)),
+        "jerk": bool(np.all(np.abs(jerk) <= limits.jerk_max * 1.01)),
+        "peak_acceleration": bool(np.all(np.abs(f[:, 4]) <= limits.peak_accel_g * vehicle.g)),
+        "tyre_load": bool(np.all(load / static > limits.min_load_ratio)),
+        "stops": bool(limits.allow_stops or (m["stop_contact_s_front"] == 0
+                                             and m["stop_contact_s_rear"] == 0)),
+    }  # fmt: skip
+    th_ = y[:, 2]
+    d_f = y[:, 0] - vehicle.l_f * np.sin(th_) - y[:, 4]
+    d_r = y[:, 0] + vehicle.l_r * np.sin(th_) - y[:, 6]
+    on_stop = ((-d_f > vehicle.stop_jounce) | (d_f > vehicle.stop_rebound)
+               | (-d_r > vehicle.stop_jounce) | (d_r > vehicle.stop_rebound))  # fmt: skip
+    bad = (np.abs(f[:, 4]) > limits.peak_accel_g * vehicle.g) | np.any(
+        load / static <= limits.min_load_ratio, axis=1)  # fmt: skip
+    if not limits.allow_stops:
+        bad |= on_stop
+    out.update(m)
+    out["checks"] = checks
+    out["all_constraints_hold"] = all(checks.values())
+    out["min_load_ratio"] = float(np.min(load / static))
+    trace = {"t": th, "s": s, "v": vv, "a_body": f[:, 4], "load_ratio": load / static,
+             "violation": bad}
+    return out, trace
+
+
+def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimits(),
+               grid: PlanGrid = PlanGrid(), time_weight: float = 1.0,
+               v_start_kmh: float | None = None, check: bool = True) -> dict:  # fmt: skip
+    """Plan the speed over ``road`` (a ``RoadProfile``): see the module's docstring.
+
+    Returns a dict with the plan (``t``, ``s``, ``v`` (m/s), ``a_x``), the grid solution
+    (boundary positions and speeds), its cost and time, and with ``check`` the continuous
+    simulation's figures and constraint checks (``final``).
+
+    Raises
+    ------
+    NoAdmissiblePlan
+        When no profile on the grid satisfies the limits (the message says where and why).
+    """
+    if not (math.isfinite(time_weight) and time_weight > 0):
+        raise ValueError(f"time_weight must be a finite number > 0, got {time_weight!r}")
+    edges, v, energy, ok, why = stretch_table(road, vehicle, limits, grid)
+    vlim = np.full(edges.size - 1, kmh_to_ms(limits.v_max_kmh))
+    v0 = kmh_to_ms(v_start_kmh) if v_start_kmh is not None else None
+    path, cost, t_grid = dp_plan(edges, v, energy, ok, time_weight, limits.a_max, vlim, v0)
+    if path is None:
+        dead = np.nonzero(~np.any(ok, axis=1))[0]
+        if dead.size:
+            k = int(dead[0])
+            reasons = sorted(set(why[k]) - {""})
+            raise NoAdmissiblePlan(
+                f"no speed from {limits.v_min_kmh:g} to {limits.v_max_kmh:g} km/h is admissible "
+                f"on the stretch {edges[k]:.0f}-{edges[k + 1]:.0f} m ({', '.join(reasons)}); "
+                "lower --v-min, or relax --peak-accel / --min-load")  # fmt: skip
+        raise NoAdmissiblePlan("no speed profile on the grid joins the admissible speeds within "
+                               f"--a-max {limits.a_max:g} m/s^2; raise it or refine the grid")
+    vb = v[path]
+    t, s, vs, a = smooth_profile(edges, vb, limits.a_max, limits.jerk_max)
+    repairs = 0
+    final = trace = None
+    if check:
+        # the grid's verdicts come from constant-speed passes and the smoothing lifts a speed
+        # minimum a little: where the continuous pass breaks a constraint, the grid speed chosen
+        # there (and all above it) is struck off for the stretches around, and the plan is made
+        # again, until the continuous pass holds (at most 8 times)
+        final, trace = drive(road, vehicle, t, vs, limits)
+        while (final["status"] != "ok" or not final["all_constraints_hold"]) and repairs < 8:
+            if trace is None:
+                bad_s = s[np.argmax(vs)] if final["status"] != "ok" else None
+                hit = np.array([bad_s]) if bad_s is not None else np.array([])
+            else:
+                hit = trace["s"][trace["violation"]]
+            if hit.size == 0:
+                break
+            ks = np.unique(np.clip(np.searchsorted(edges, hit, side="right") - 1, 0,
+                                   edges.size - 2))  # fmt: skip
+            for k in ks:
+                for kk in range(max(0, k - 2), min(edges.size - 1, k + 1)):
+                    cap = min(vb[kk], vb[kk + 1])
+                    ok[kk] &= v < cap - 1e-9
+            path, cost, t_grid = dp_plan(edges, v, energy, ok, time_weight, limits.a_max,
+                                         vlim, v0)  # fmt: skip
+            if path is None:
+                raise NoAdmissiblePlan("no speed profile on the grid passes the continuous check "
+                                       "(the constraints break even at the lowest speeds "
+                                       "around " + ", ".join(f"{edges[k]:.0f} m" for k in ks)
+                                       + "); relax the limits or lower --v-min")  # fmt: skip
+            vb = v[path]
+            t, s, vs, a = smooth_profile(edges, vb, limits.a_max, limits.jerk_max)
+            final, trace = drive(road, vehicle, t, vs, limits)
+            repairs += 1
+    result = {
+        "limits": asdict(limits), "grid": asdict(grid), "time_weight": time_weight,
+        "boundaries_m": edges, "boundary_speed_kmh": ms_to_kmh(vb), "grid_cost": cost,
+        "grid_time_s": t_grid, "t": t, "s": s, "v": vs, "a_x": a,
+        "active": [str(w) for w in _active(edges, vb, v, ok, why, limits)],
+        "repairs": repairs, "speeds_kmh": ms_to_kmh(v),
+    }  # fmt: skip
+    if check:
+        result["final"] = final
+        result["trace"] = trace
+    return result
+
+
+def _active(edges, vb, v, ok, why, limits):
+    """Per stretch: which constraint holds the speed down ("speed limit", or the reason the next
+    grid speed up is refused)."""
+    out = []
+    vmax = kmh_to_ms(limits.v_max_kmh)
+    for k in range(edges.size - 1):
+        vk = min(vb[k], vb[k + 1])
+        if vk >= vmax - 1e-9:
+            out.append("speed limit")
+            continue
+        i = int(np.argmin(np.abs(v - vk)))
+        up = why[k][i + 1] if i + 1 < v.size else ""
+        out.append(up or "comfort / acceleration")
+    return out
