@@ -45,6 +45,10 @@ COMMANDS = {
              "acceleration, the tyre loads and the bump stops kept in bounds, found by dynamic "
              "programming over the batched nonlinear simulation and checked by one continuous "
              "simulation of the whole pass."),
+    "explore": ("ridechaos.cli._explore", "explore",
+                "The half car in the browser: the four panels live for any speed, a bifurcation "
+                "diagram to tap and zoom, Floquet multipliers, comfort, and downloads of the data "
+                "and the configuration."),
     "info": ("ridechaos.cli._info", "info",
              "What made a ridechaos file: kind, version, git revision, time, configuration."),
     "config": ("ridechaos.cli._info", "config",

@@ -66,10 +66,12 @@ def steady_state(speed: float, vehicle: Vehicle, road: HumpField, numerics: Nume
 
 
 def ride_measures(speed: float, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
-                  numerics: Numerics = Numerics(), limits: AdviceLimits = AdviceLimits()) -> dict:
+                  numerics: Numerics = Numerics(), limits: AdviceLimits = AdviceLimits(),
+                  steady=None) -> dict:  # fmt: skip
     """Comfort (ISO 2631-1), road holding and suspension travel at constant ``speed`` (m/s),
-    over the steady part of the run."""
-    t, y, s, status = steady_state(speed, vehicle, road, numerics)
+    over the steady part of the run (``steady``: that part, ``(t, y, s, status)`` over whole
+    periods, when the caller has it already)."""
+    t, y, s, status = steady_state(speed, vehicle, road, numerics) if steady is None else steady
     if status != "ok" or not np.all(np.isfinite(y)):
         return {"status": "diverged"}
     fs = 1.0 / np.median(np.diff(t))

@@ -30,8 +30,9 @@ def _on_field(m, nh):
 
 
 @nb.njit(inline="always", cache=True)
-def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4):
-    for j in range(W):
+def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
+                   nl):  # fmt: skip
+    for j in range(nl):  # the block's lanes in use (W but in a last, partly filled block)
         h = fk * dtl[j]
         zfd = slope_f * vv[j]
         zrd = slope_r * vv[j]
@@ -101,21 +102,24 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
         first = np.empty(W, dtype=np.int64)
         alive = np.ones(W, dtype=np.bool_)
         n_last = 0
+        # lanes [0, u) carry this block's u trajectories; with lyap, lane j + u shadows j; the
+        # lanes past those are not advanced (one speed costs two lanes, not a block of W)
+        u = min(per_block, m_total - b * per_block)
+        nl = 2 * u if lyap else u
         for j in range(W):
-            # lanes [0, per_block) carry trajectories; with lyap, lane j + per_block shadows j
-            idx = min(b * per_block + j % per_block, m_total - 1)  # pad the last block
+            idx = b * per_block + (j % u if j < nl else u - 1)
             for q in range(L.N_PARAM):
                 pb[q, j] = p[idx, q]
             for q in range(L.N_STATE):
                 y[j, q] = y0[idx, q]
-                if j >= per_block:
+                if u <= j < nl:
                     y[j, q] += d0 * scale[q] / math.sqrt(L.N_STATE)
             vv[j] = v[idx]
             dtl[j] = ds / v[idx]
             first[j] = n0[idx]
             n_last = max(n_last, n0[idx] + n_rec - 1)
         for n in range(n_last + 1):
-            for j in range(per_block):
+            for j in range(u):
                 idx = b * per_block + j
                 m = n - first[j]
                 if idx < m_total and 0 <= m < n_rec:
@@ -141,18 +145,18 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                 zr4 = zr1 + slope_r * dsk
                 if fast and not act:  # the common case, with constant flags: vectorises
                     _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
-                                   zf1, zf2, zf4, zr1, zr2, zr4)  # fmt: skip
+                                   zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
                 else:
                     _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
-                                   zf1, zf2, zf4, zr1, zr2, zr4)  # fmt: skip
-            for j in range(W):
+                                   zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
+            for j in range(nl):
                 if alive[j] and out_of_range(y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
                     alive[j] = False
                     for q in range(L.N_STATE):
                         y[j, q] = 0.0
             if lyap:
-                for j in range(per_block):
-                    js = j + per_block
+                for j in range(u):
+                    js = j + u
                     dist = 0.0
                     for q in range(L.N_STATE):
                         dq = (y[js, q] - y[j, q]) / scale[q]
@@ -171,10 +175,9 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                         alive[js] = True
                         for q in range(L.N_STATE):
                             y[js, q] = y[j, q] + d0 * scale[q] / math.sqrt(L.N_STATE)
-        for j in range(per_block):
+        for j in range(u):
             idx = b * per_block + j
-            if idx < m_total:
-                status[idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
+            status[idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
 
 
 @nb.njit(cache=True)
@@ -209,10 +212,10 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
                 k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh)  # fmt: skip
             if fast and not act:
                 _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
-                               zf1, zf2, zf4, zr1, zr2, zr4)  # fmt: skip
+                               zf1, zf2, zf4, zr1, zr2, zr4, L.N_STATE + 1)  # fmt: skip
             else:
                 _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
-                               zf1, zf2, zf4, zr1, zr2, zr4)  # fmt: skip
+                               zf1, zf2, zf4, zr1, zr2, zr4, L.N_STATE + 1)  # fmt: skip
         for j in range(L.N_STATE + 1):
             if out_of_range(y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
                 return STATUS_DIVERGED
