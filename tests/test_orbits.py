@@ -97,6 +97,41 @@ def test_halfcar_jacobian_is_the_derivative_of_the_accelerations():
             np.testing.assert_allclose(jr, fd, rtol=1e-5, atol=1e-4 * np.max(np.abs(fd)))
 
 
+def test_halfcar_jacobian_includes_the_bump_and_rebound_stops():
+    """The passenger car with its suspensions pushed into the bump stops and pulled onto the
+    rebound stops: the analytic Jacobian still is the derivative (the stops' PCHIP slope enters
+    the spring's stiffness); states stay 1 mm clear of a stop's engagement kink."""
+    from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.integrate._reference import _rhs
+    from ridechaos.integrate._tangent import jacobian_rows
+
+    car = rc.vehicle_preset("passenger-car")
+    p, fast, act = _pack_vehicles(car, 1, None)
+    assert act  # the stops take the general path
+    pt = np.ascontiguousarray(p.T)
+    rng = np.random.default_rng(5)
+    road = (0.0, 0.0, 0.0, 0.0)
+    n_engaged = 0
+    for target in (-0.075, -0.09, -0.11, 0.085, 0.1, 0.13, 0.0):  # suspension extension [m]
+        for _ in range(20):
+            y = rng.normal(0, [0.002, 0.3, 0.002, 0.3, 0.002, 0.5, 0.002, 0.5])
+            y[0] += target  # both suspensions extended by about `target`
+            d = np.array([y[0] - car.l_f * np.sin(y[2]) - y[4], y[0] + car.l_r * np.sin(y[2]) - y[6]])
+            if np.any(np.abs(-d - car.stop_jounce) < 1e-3) or np.any(np.abs(d - car.stop_rebound) < 1e-3):
+                continue
+            n_engaged += int(np.any(-d > car.stop_jounce) or np.any(d > car.stop_rebound))
+            jr = np.empty((4, 8))
+            jacobian_rows(pt, 0, fast, act, y, *road, jr)
+            fd = np.empty((4, 8))
+            for i in range(8):
+                e = np.zeros(8)
+                e[i] = 1e-8
+                fd[:, i] = (_rhs(pt, fast, act, y + e, *road)
+                            - _rhs(pt, fast, act, y - e, *road))[[1, 3, 5, 7]] / 2e-8  # fmt: skip
+            np.testing.assert_allclose(jr, fd, rtol=1e-5, atol=1e-5 * np.max(np.abs(fd)))
+    assert n_engaged > 50
+
+
 def test_halfcar_orbits_batched_equal_one_at_a_time_and_match_the_sweep():
     speeds = rc.kmh_to_ms(np.array([30.0, 54.2, 80.0, 100.0]))
     ds = an.halfcar_orbits(speeds)

@@ -106,11 +106,19 @@ def test_vehicle_rejects_bad_stops_and_round_trips_through_json():
     assert free == rc.Vehicle() and not free.has_stops
 
 
-def test_orbit_tools_refuse_stops():
+def test_orbit_tools_take_the_passenger_car():
+    """Newton on the stroboscopic map with the passenger car: the orbit is where a 60 s run from
+    rest ends up, and stable."""
     from ridechaos.analysis import halfcar_orbit
 
-    with pytest.raises(ValueError, match="bump stops"):
-        halfcar_orbit(rc.kmh_to_ms(40.0), vehicle_preset("passenger-car"))
+    car = vehicle_preset("passenger-car")
+    road = rc.HumpField(h=0.05)
+    v = rc.kmh_to_ms(40.0)
+    orb = halfcar_orbit(v, car, road)
+    assert orb.converged and max(abs(m) for m in orb.multipliers) < 1
+    sec = rc.strobe_sweep([v], car, road, rc.Numerics(periods=2))["section"].values[0, -1]
+    scale = np.max(np.abs(orb.point))
+    assert np.max(np.abs(sec - orb.point)) / scale < 1e-4
 
 
 def test_vehicle_flag_and_config_preset(tmp_path):

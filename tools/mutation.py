@@ -173,6 +173,9 @@ MUTANTS = [
            "", "planner ignores the acceleration limit between stretches"),
     Mutant("M42", "plan", "plan/_planner.py", "    tau = 2 * a_max / jerk_max",
            "    tau = a_max / jerk_max", "jerk smoothing over half the window it needs"),
+    Mutant("M43", "orbits", "integrate/_tangent.py", "        ks_f += stop_stiffness(p, j, d_f)",
+           "        ks_f += 0.0 * stop_stiffness(p, j, d_f)",
+           "orbit Jacobian without the front stop's stiffness"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -46,9 +46,6 @@ class HalfCarMap:
                  numerics: Numerics = Numerics(), n: int = 1, active=None):  # fmt: skip
         if road.n_humps is not None:
             raise ValueError("periodic orbits need an endless hump field (no --humps)")
-        if getattr(vehicle, "has_stops", False):
-            raise ValueError("the orbit tools do not handle bump stops yet (their Jacobian has "
-                             "no stop terms); use a vehicle without stops")  # fmt: skip
         if not (isinstance(n, int | np.integer) and n >= 1):
             raise ValueError(f"n must be a whole number >= 1, got {n!r}")
         self.vehicle, self.road, self.numerics, self.n, self.active = (vehicle, road, numerics,

@@ -13,7 +13,7 @@ import numpy as np
 
 from ridechaos._numba import nb
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import forces, out_of_range, small_sin_cos
+from ridechaos.model._equations import forces, out_of_range, small_sin_cos, stop_stiffness
 
 
 @nb.njit(inline="always", cache=True)
@@ -63,6 +63,9 @@ def jacobian_rows(p, j, fast, act, y, zf, zfd, zr, zrd, jr):
     u_r = p[L.S_R, j] - d_r
     ks_f = p[L.K_F2, j] * _dspow(u_f, p[L.N_F2, j], fast, 2)
     ks_r = p[L.K_R2, j] * _dspow(u_r, p[L.N_R2, j], fast, 2)
+    if act:  # bump and rebound stops stiffen the suspension beyond their clearances
+        ks_f += stop_stiffness(p, j, d_f)
+        ks_r += stop_stiffness(p, j, d_r)
     c_f = p[L.C_F2U, j] if dd_f > 0.0 else p[L.C_F2D, j]
     c_r = p[L.C_R2U, j] if dd_r > 0.0 else p[L.C_R2D, j]
     # tyres

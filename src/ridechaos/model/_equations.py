@@ -71,6 +71,38 @@ def _stop_table(p, j, x):
 
 
 @nb.njit(cache=True)
+def _stop_table_slope(p, j, x):
+    """d(stop force)/d(compression) at compression ``x > 0``: the Hermite cubic's derivative."""
+    n = L.N_STOP_KNOTS
+    x_last = p[L.STOP_X + n - 1, j]
+    if x >= x_last:
+        return p[L.STOP_M + n - 1, j]
+    i = 0
+    while i < n - 2 and x >= p[L.STOP_X + i + 1, j]:
+        i += 1
+    x0 = p[L.STOP_X + i, j]
+    hx = p[L.STOP_X + i + 1, j] - x0
+    t = (x - x0) / hx
+    t2 = t * t
+    return ((6 * t2 - 6 * t) * (p[L.STOP_F + i, j] - p[L.STOP_F + i + 1, j]) / hx
+            + (3 * t2 - 4 * t + 1) * p[L.STOP_M + i, j]
+            + (3 * t2 - 2 * t) * p[L.STOP_M + i + 1, j])  # fmt: skip
+
+
+@nb.njit(cache=True)
+def stop_stiffness(p, j, d):
+    """d(stop force on the suspension, tension positive)/dD at extension ``d``: 0 inside the
+    clearances (the Jacobian of the orbit tools adds it to the spring's)."""
+    over_j = -d - p[L.STOP_JOUNCE, j]
+    over_r = d - p[L.STOP_REBOUND, j]
+    if over_j > 0.0:
+        return _stop_table_slope(p, j, over_j)
+    if over_r > 0.0:
+        return _stop_table_slope(p, j, over_r)
+    return 0.0
+
+
+@nb.njit(cache=True)
 def _stop(p, j, d):
     """Bump- and rebound-stop force on the suspension (tension positive) at extension ``d``
     from the static position: a compression beyond ``stop_jounce`` pushes body and wheel
