@@ -110,7 +110,10 @@ def test_ctrl_c_leaves_only_complete_files(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "ridechaos", "sweep", "--from", "30",
                              "--to", "100", "--step", "0.01", "--chunk", "500", "--quiet",
                              "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=env)  # fmt: skip
+                            text=True, env=env,
+                            # a background job inherits SIGINT ignored, and Python then keeps it
+                            # ignored: give the child the default, as a terminal would
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     chunks = out / "chunks"
     deadline = time.time() + 300
     while time.time() < deadline and not list(chunks.glob("*.nc")):

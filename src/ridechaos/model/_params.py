@@ -170,8 +170,9 @@ class Vehicle:
         if active is not None:
             p[L.GAIN0 : L.GAIN0 + 2 * L.N_STATE] = active.gains.ravel()
         p[L.STOP_JOUNCE], p[L.STOP_REBOUND] = self.stop_jounce, self.stop_rebound
-        p[L.STOP_X : L.STOP_X + L.N_STOP_KNOTS], p[L.STOP_F : L.STOP_F + L.N_STOP_KNOTS], \
-            p[L.STOP_M : L.STOP_M + L.N_STOP_KNOTS] = stop_knots(self.stop_table)
+        if self.has_stops:  # (SciPy's PCHIP only where a stop can engage)
+            p[L.STOP_X : L.STOP_X + L.N_STOP_KNOTS], p[L.STOP_F : L.STOP_F + L.N_STOP_KNOTS], \
+                p[L.STOP_M : L.STOP_M + L.N_STOP_KNOTS] = stop_knots(self.stop_table)
         return p
 
 

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.polynomial import Polynomial
-from scipy.interpolate import PchipInterpolator, PPoly
-from scipy.optimize import brentq
+
+if TYPE_CHECKING:  # SciPy loads where a profile is evaluated, not on import (start-up time)
+    from scipy.interpolate import PPoly
 
 from ridechaos.units import kmh_to_ms
 
@@ -34,6 +36,8 @@ def paper_time_at(v_kmh: float) -> float:
             f"the paper's speed fit covers {paper_polynomial(lo):.1f}-{paper_polynomial(hi):.1f} "
             f"km/h, got {v_kmh!r}"
         )
+    from scipy.optimize import brentq
+
     return brentq(lambda x: paper_polynomial(x) - v_kmh, lo, hi, xtol=1e-14)
 
 
@@ -86,8 +90,39 @@ class SpeedProfile:
         raise NotImplementedError
 
 
-def _pieces(pieces: list[tuple[float, Polynomial]]) -> PPoly:
-    """Join ``(length, polynomial in local time)`` pieces into one PPoly of common degree."""
+class _PP:
+    """A piecewise polynomial in SciPy's ``PPoly`` convention (``c[m, i]`` multiplies
+    ``(t - x[i])**(k - 1 - m)``; the end pieces extrapolate), with what the profiles use of it:
+    evaluation and a continuous antiderivative that is 0 at ``x[0]``. Written here so that a
+    constant-speed run does not import SciPy's interpolation package (0.4 s at start-up)."""
+
+    def __init__(self, c, x):
+        self.c = np.asarray(c, dtype=float)
+        self.x = np.asarray(x, dtype=float)
+
+    def __call__(self, t):
+        t = np.asarray(t, dtype=float)
+        i = np.clip(np.searchsorted(self.x, t, side="right") - 1, 0, self.x.size - 2)
+        dt = t - self.x[i]
+        acc = np.zeros_like(dt)
+        for m in range(self.c.shape[0]):
+            acc = acc * dt + self.c[m, i]
+        return acc
+
+    def antiderivative(self) -> _PP:
+        k, n = self.c.shape
+        c = np.zeros((k + 1, n))
+        for m in range(k):
+            c[m] = self.c[m] / (k - m)
+        h = np.diff(self.x)
+        for i in range(1, n):
+            c[k, i] = c[k, i - 1] + sum(c[m, i - 1] * h[i - 1] ** (k - m) for m in range(k))
+        return _PP(c, self.x)
+
+
+def _pieces(pieces: list[tuple[float, Polynomial]]) -> _PP:
+    """Join ``(length, polynomial in local time)`` pieces into one piecewise polynomial of
+    common degree."""
     deg = max(p.degree() for _, p in pieces)
     x = np.concatenate([[0.0], np.cumsum([length for length, _ in pieces])])
     c = np.zeros((deg + 1, len(pieces)))
@@ -95,7 +130,7 @@ def _pieces(pieces: list[tuple[float, Polynomial]]) -> PPoly:
         coef = np.zeros(deg + 1)
         coef[: len(p.coef)] = p.coef
         c[:, i] = coef[::-1]
-    return PPoly(c, x)
+    return _PP(c, x)
 
 
 @dataclass(frozen=True)
@@ -235,6 +270,8 @@ class SpeedTable(SpeedProfile):
         object.__setattr__(self, "v", tuple(v.tolist()))
 
     def ppoly(self) -> PPoly:
+        from scipy.interpolate import PchipInterpolator, PPoly
+
         p = PchipInterpolator(np.array(self.t), np.array(self.v))
         return PPoly(p.c, p.x)
 
