@@ -123,3 +123,20 @@ def test_plan_command_writes_the_profile_and_the_comparison(tmp_path):
                           "--table", str(out / "speed_table.csv"), "--no-files", "--json"],
                          capture_output=True, text=True, check=True)  # fmt: skip
     assert json.loads(sim.stdout)["status"] == "ok"
+
+
+def test_a_time_budget_raises_the_weight_just_enough():
+    road = R.preset("uk-round-top", count=2, spacing=50, run_in=60)
+    grid = PlanGrid(5.0, 2.5)
+    slow = plan_speed(road, CAR, LIMITS, grid, 0.05, check=False)
+    fast = plan_speed(road, CAR, LIMITS, grid, 1e6, check=False)
+    budget = 0.5 * (slow["grid_time_s"] + fast["grid_time_s"])
+    res = plan_speed(road, CAR, LIMITS, grid, 0.05, check=False, time_budget=budget)
+    assert res["grid_time_s"] <= budget
+    assert res["time_weight"] > 0.05
+    # just enough: a slightly smaller weight misses the budget
+    under = plan_speed(road, CAR, LIMITS, grid, res["time_weight"] / 1.01, check=False)
+    assert under["grid_time_s"] > budget
+    with pytest.raises(NoAdmissiblePlan, match="time budget"):
+        plan_speed(road, CAR, LIMITS, grid, 1.0, check=False,
+                   time_budget=0.9 * fast["grid_time_s"])  # fmt: skip

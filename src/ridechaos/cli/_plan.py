@@ -37,6 +37,8 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 @click.option("--time-weight", type=float, default=1.0, show_default=True,
               help="weight of travel time against the seat's weighted acceleration energy "
                    "[m^2/s^4]")
+@click.option("--time-budget", type=float, default=None,
+              help="arrive within this many seconds: the time weight is raised as far as needed")
 @click.option("--ds", type=float, default=2.5, show_default=True, help="stretch length [m]")
 @click.option("--dv", type=float, default=1.25, show_default=True, help="speed step [km/h]")
 @click.option("--no-compare", is_flag=True,
@@ -49,7 +51,7 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 @click.option("--config", "config_file", type=click.Path(dir_okay=False), default=None,
               help="TOML file with a [vehicle] table (and a [plan] table); flags win")
 def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel, min_load,
-         allow_stops, time_weight, ds, dv, no_compare, out, no_files, as_json, config_file,
+         allow_stops, time_weight, time_budget, ds, dv, no_compare, out, no_files, as_json, config_file,
          **vehicle_kw):  # fmt: skip
     """The speed profile to drive over a road: minimum travel time plus weighted discomfort,
     within the speed, acceleration and jerk limits, with the body's peak acceleration, the tyre
@@ -72,6 +74,8 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
         raise click.UsageError(str(exc)) from None
     if not (math.isfinite(time_weight) and time_weight > 0):
         raise click.BadParameter(f"must be > 0, got {time_weight}", param_hint="--time-weight")
+    if time_budget is not None and not (math.isfinite(time_budget) and time_budget > 0):
+        raise click.BadParameter(f"must be > 0 s, got {time_budget}", param_hint="--time-budget")
     if v_start is not None and not (v_min <= v_start <= v_max):
         raise click.BadParameter(f"must lie within --v-min..--v-max ({v_min:g}..{v_max:g} km/h)"
                                  f", got {v_start:g}", param_hint="--v-start")  # fmt: skip
@@ -79,7 +83,8 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
     if not no_files:
         check_writable(out)
     try:
-        res = plan_speed(road, vehicle, limits, grid, time_weight, v_start)
+        res = plan_speed(road, vehicle, limits, grid, time_weight, v_start,
+                         time_budget=time_budget)  # fmt: skip
     except NoAdmissiblePlan as exc:
         raise click.UsageError(str(exc)) from None
     summary = _summary(res, road)
@@ -148,6 +153,9 @@ def _summary(res, road) -> dict:
         "grid": {"ds_m": res["grid"]["ds"], "dv_kmh": res["grid"]["dv_kmh"],
                  "stretches": len(active), "speeds": int(len(res["speeds_kmh"]))},
         "limits": res["limits"], "time_weight": res["time_weight"],
+        "time_budget_s": res["time_budget_s"],
+        "time_budget_met": (None if res["time_budget_s"] is None else
+                            bool(fin.get("time_s", math.inf) <= res["time_budget_s"])),
         "speed_kmh_min": float(ms_to_kmh(res["v"].min())),
         "speed_kmh_max": float(ms_to_kmh(res["v"].max())),
         "active_constraints": runs,

@@ -55,6 +55,21 @@ def build_app(initial: dict | None = None):
     }  # fmt: skip
     for name, value in (initial or {}).items():
         w[name].value = value
+    # a slider for the speed, tied to the box (the box takes any value, the slider 20-110 km/h);
+    # the slider acts when released, so a drag asks for one computation, not dozens
+    slider = pn.widgets.FloatSlider(name="speed", start=20.0, end=110.0, step=0.1,
+                                    value=float(w["speed"].value), width=150)  # fmt: skip
+
+    def _from_slider(event):
+        if event.new is not None and event.new != w["speed"].value:
+            w["speed"].value = round(float(event.new), 2)
+
+    def _to_slider(event):
+        if event.new is not None and 20.0 <= event.new <= 110.0 and event.new != slider.value:
+            slider.value = float(event.new)
+
+    slider.param.watch(_from_slider, "value_throttled")
+    w["speed"].param.watch(_to_slider, "value")
     message = pn.pane.Alert("", alert_type="danger", visible=False, name="message",
                             css_classes=["rc-message"])
     status = pn.pane.Markdown("", name="status")
@@ -289,7 +304,8 @@ def build_app(initial: dict | None = None):
         pn.widgets.FileDownload(callback=window_csv, filename="window.csv",
                                 label="window (CSV)", width=130),
     )  # fmt: skip
-    controls = pn.Column("### ridechaos explorer", *w.values(), message, width=170)
+    controls = pn.Column("### ridechaos explorer", w["speed"], slider,
+                         *[v for k, v in w.items() if k != "speed"], message, width=170)
     page = pn.Row(controls, pn.Column(
         status, comfort_pane, pn.Row(f_phase, f_poinc, f_mu), pn.Row(f_hist, f_psd),
         pn.Row(lo, hi, npts, compute, cancel, back, reset, progress), picked, f_bif, f_strip,

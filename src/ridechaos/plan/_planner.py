@@ -260,8 +260,13 @@ def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decim
 
 def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimits(),
                grid: PlanGrid = PlanGrid(), time_weight: float = 1.0,
-               v_start_kmh: float | None = None, check: bool = True) -> dict:  # fmt: skip
+               v_start_kmh: float | None = None, check: bool = True,
+               time_budget: float | None = None) -> dict:  # fmt: skip
     """Plan the speed over ``road`` (a ``RoadProfile``): see the module's docstring.
+
+    With ``time_budget`` (s), the time weight is raised from ``time_weight`` to the smallest
+    value whose grid optimum arrives within the budget (a larger weight never lengthens the
+    trip, so a bisection on it finds that value); the weight used is returned.
 
     Returns a dict with the plan (``t``, ``s``, ``v`` (m/s), ``a_x``), the grid solution
     (boundary positions and speeds), its cost and time, and with ``check`` the continuous
@@ -278,6 +283,32 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
     vlim = np.full(edges.size - 1, kmh_to_ms(limits.v_max_kmh))
     v0 = kmh_to_ms(v_start_kmh) if v_start_kmh is not None else None
     path, cost, t_grid = dp_plan(edges, v, energy, ok, time_weight, limits.a_max, vlim, v0)
+    if path is not None and time_budget is not None:
+        if not (math.isfinite(time_budget) and time_budget > 0):
+            raise ValueError(f"time_budget must be a finite number > 0 s, got {time_budget!r}")
+        if t_grid > time_budget:
+            w_lo, w_hi = time_weight, time_weight
+            while True:
+                w_hi *= 4.0
+                path_hi, _, t_hi = dp_plan(edges, v, energy, ok, w_hi, limits.a_max, vlim, v0)
+                if t_hi <= time_budget:
+                    break
+                if w_hi > 1e12:
+                    raise NoAdmissiblePlan(
+                        f"the fastest admissible profile takes {t_hi:.2f} s, more than the "
+                        f"time budget of {time_budget:g} s; raise --v-max or --time-budget")
+            for _ in range(40):
+                w_mid = math.sqrt(w_lo * w_hi)
+                _, _, t_mid = dp_plan(edges, v, energy, ok, w_mid, limits.a_max, vlim, v0)
+                if t_mid <= time_budget:
+                    w_hi = w_mid
+                else:
+                    w_lo = w_mid
+                if w_hi / w_lo < 1.001:
+                    break
+            time_weight = w_hi
+            path, cost, t_grid = dp_plan(edges, v, energy, ok, time_weight, limits.a_max, vlim,
+                                         v0)  # fmt: skip
     if path is None:
         dead = np.nonzero(~np.any(ok, axis=1))[0]
         if dead.size:
@@ -329,7 +360,7 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
         "boundaries_m": edges, "boundary_speed_kmh": ms_to_kmh(vb), "grid_cost": cost,
         "grid_time_s": t_grid, "t": t, "s": s, "v": vs, "a_x": a,
         "active": [str(w) for w in _active(edges, vb, v, ok, why, limits)],
-        "repairs": repairs, "speeds_kmh": ms_to_kmh(v),
+        "repairs": repairs, "speeds_kmh": ms_to_kmh(v), "time_budget_s": time_budget,
     }  # fmt: skip
     if check:
         result["final"] = final
