@@ -125,3 +125,21 @@ def test_explorer_in_a_browser(server, tmp_path):
         browser.close()
     print(f"speed change to redrawn Poincaré map: {redraw * 1e3:.0f} ms in the browser; "
           f"server: {server_ms}")
+
+
+def test_server_survives_a_client_that_leaves_mid_computation(server):
+    """Start a bifurcation window, close the page while it computes, then a new page loads and
+    works."""
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1300, "height": 1350})
+        page.goto(server)
+        page.wait_for_function(READY, timeout=180_000)
+        page.get_by_role("button", name="compute window").click()
+        page.wait_for_timeout(300)
+        page.close()
+        again = browser.new_page(viewport={"width": 1300, "height": 1350})
+        again.goto(server)
+        again.wait_for_function(READY, timeout=180_000)
+        assert len(again.evaluate(SRC, "poincare_source")) == 300
+        browser.close()
