@@ -42,7 +42,7 @@ DEFAULT_TESTS = [
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
     "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py", "tests/test_cli.py",
     "tests/test_cli_analysis.py", "tests/test_roads.py",
-    "tests/test_vehicle.py", "tests/test_plan.py",
+    "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
 ]  # fmt: skip
 
 
@@ -176,6 +176,10 @@ MUTANTS = [
     Mutant("M43", "orbits", "integrate/_tangent.py", "        ks_f += stop_stiffness(p, j, d_f)",
            "        ks_f += 0.0 * stop_stiffness(p, j, d_f)",
            "orbit Jacobian without the front stop's stiffness"),
+    Mutant("M44", "analysis", "analysis/_basins.py",
+           "    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den",
+           "    half = z * math.sqrt(p * (1 - p) / n) / den", "basin fractions' interval: the "
+           "plain Wald width in the Wilson centre"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -21,6 +21,7 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "Orbit": _O, "Branch": _O,
     "halfcar_orbits": _H, "halfcar_orbit": _H, "continue_halfcar": _H, "HalfCarMap": _H,
     "CONTINUATION_PARAMETERS": _H, "stability_boundary": _H,
+    "basins": "ridechaos.analysis._basins", "wilson_interval": "ridechaos.analysis._basins",
 })  # fmt: skip
 
 __all__ = ["MODES", "MAP_PARAMETERS", *_names]

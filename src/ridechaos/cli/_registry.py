@@ -49,6 +49,10 @@ COMMANDS = {
                 "The half car in the browser: the four panels live for any speed, a bifurcation "
                 "diagram to tap and zoom, Floquet multipliers, comfort, and downloads of the data "
                 "and the configuration."),
+    "basins": ("ridechaos.cli._basins", "basins",
+               "Coexisting attractors at one speed: many initial states, each run to its "
+               "attractor, polished by Newton where periodic, grouped, with each group's fraction "
+               "and its 95 % interval."),
     "info": ("ridechaos.cli._info", "info",
              "What made a ridechaos file: kind, version, git revision, time, configuration."),
     "config": ("ridechaos.cli._info", "config",
