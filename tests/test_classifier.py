@@ -144,3 +144,25 @@ def test_advice_refuses_each_limit():
     relaxed = advise_speeds(ds, measures, AdviceLimits(max_total=1.0, max_lift_off=0.05,
                                                         max_travel=0.1))  # fmt: skip
     assert all(r["advised"] for r in relaxed["speeds"])
+
+
+def test_exponents_extend_their_record_until_they_have_converged():
+    """On the periodic orbit the extended exponent is the Floquet exponent; on the chaotic set
+    at 90 mm / 29.5 km/h the 300-period estimate is not yet converged and the extended record
+    says so, its exponent positive and within a tenth of itself."""
+    import ridechaos as rc
+    from ridechaos.analysis import extended_exponents, halfcar_orbit
+
+    v = rc.kmh_to_ms(54.2)
+    e = extended_exponents([v], rc.Vehicle(), rc.HumpField(), rc.Numerics())
+    assert e["converged"][0]
+    floquet = float(np.max(halfcar_orbit(v).floquet_exponents))
+    assert e["lle"][0] == pytest.approx(floquet, abs=e["uncertainty"][0])
+    road = rc.HumpField(h=0.09)
+    c = extended_exponents([rc.kmh_to_ms(29.5)], rc.Vehicle(), road, rc.Numerics())
+    assert c["periods"][0] > 300  # 300 periods were not enough
+    assert c["converged"][0] and c["lle"][0] > 0
+    assert c["uncertainty"][0] < 0.1 * c["lle"][0]
+    capped = extended_exponents([rc.kmh_to_ms(29.5)], rc.Vehicle(), road, rc.Numerics(),
+                                rel=1e-6, max_periods=1200)  # fmt: skip
+    assert not capped["converged"][0] and capped["periods"][0] == 1200

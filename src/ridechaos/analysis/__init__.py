@@ -10,6 +10,7 @@ _O, _H = "ridechaos.analysis._orbits", "ridechaos.analysis._halfcar_orbits"
 __getattr__, __dir__, _names = lazy(__name__, {
     "ode": _Y, "map": _Y, "stroboscopic": _Y, "ODESystem": _Y, "MapSystem": _Y, "rk4_flow": _Y,
     "lyapunov_spectrum": _L, "largest_lyapunov": _L, "halfcar_spectrum": _L,
+    "extended_exponents": _L,
     "Thresholds": _C, "CLASSES": _C, "classify_one": _C, "closed_curve": _C,
     "default_floor": _C, "lle_estimate": _C, "return_period": _C, "scaled_displacements": _C,
     "section_drift": _C, "section_scales": _C,

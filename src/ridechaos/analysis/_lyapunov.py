@@ -113,3 +113,42 @@ def halfcar_spectrum(speed: float, vehicle=None, road=None, numerics=None, y0=No
         return np.full(8, np.nan), logs
     rows = np.all(np.isfinite(logs), axis=1)
     return np.sort(logs[rows].sum(axis=0) / (rows.sum() * period))[::-1], logs
+
+
+def extended_exponents(speeds, vehicle, road, numerics, rel: float = 0.1,
+                       max_periods: int = 19200) -> dict:  # fmt: skip
+    """Largest Lyapunov exponents whose record extends itself until they have converged.
+
+    Each speed (m/s) runs its transient and ``numerics.periods`` recorded periods with a
+    shadow; while the exponent's uncertainty (``lle_estimate``) is above ``rel`` times its
+    magnitude, the speed runs again with a record four times as long (from the same start, so
+    the shadow is never restarted and the estimate is the plain finite-time exponent of the
+    longer record), up to ``max_periods``. Speeds run in lockstep; a speed stops when it has
+    converged.
+
+    Returns ``lle``, ``uncertainty``, ``periods`` (recorded periods used) and ``converged``
+    (bool: the uncertainty got below ``rel |lle|``; False: the cap was reached first), arrays
+    over the speeds.
+    """
+    from ridechaos.analysis._classify import lle_estimate
+    from ridechaos.integrate import strobe_sweep
+
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    lle = np.full(v.size, np.nan)
+    unc = np.full(v.size, np.nan)
+    conv = np.zeros(v.size, dtype=bool)
+    used = np.zeros(v.size, dtype=np.int64)
+    active = np.ones(v.size, dtype=bool)
+    periods = int(numerics.periods)
+    while np.any(active):
+        idx = np.nonzero(active)[0]
+        ds = strobe_sweep(v[idx], vehicle, road, numerics.replace(periods=periods), lyapunov=True)
+        est, err = lle_estimate(ds["log_stretch"].values, road.period / v[idx])
+        for k, i in enumerate(idx):
+            lle[i], unc[i], used[i] = est[k], err[k], periods
+            if np.isfinite(est[k]) and err[k] < rel * abs(est[k]):
+                conv[i], active[i] = True, False
+            elif not np.isfinite(est[k]) or 4 * periods > max_periods:
+                active[i] = False
+        periods *= 4
+    return {"lle": lle, "uncertainty": unc, "periods": used, "converged": conv}

@@ -43,6 +43,10 @@ def analyze(vehicle, road, numerics, speed, variables, figure_label, out, no_fil
         click.echo(f"  LLE {result['lle']:.4g} ± {result['lle_uncertainty']:.2g} 1/s, "
                    f"section drift {result['section_drift']:.2e}, 0-1 test K = "
                    f"{result['zero_one_K']}")  # fmt: skip
+        ext = result.get("lle_extended")
+        if ext:
+            click.echo(f"  extended record: LLE {ext['lle']:.4g} ± {ext['uncertainty']:.2g} 1/s "
+                       f"over {ext['periods']} periods ({ext['stopped_by']})")  # fmt: skip
         click.echo("  spectrum [1/s]: " + ", ".join(f"{x:.3g}" for x in result["spectrum"]))
         for f in result.get("files", []):
             click.echo(f"wrote {f}")

@@ -20,6 +20,17 @@ def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
     cls = str(ds["motion_class"].values[0])
     spectrum, _ = halfcar_spectrum(v, vehicle, road, numerics)
     k01 = zero_one_test(sec[:, 0]) if sec.shape[0] >= 100 and cls != "diverged" else None
+    extended = None
+    if cls in ("chaotic", "undetermined", "quasi-periodic") and road.n_humps is None:
+        # a finite-time exponent of 300 periods can be far from the long-run one: the record
+        # grows fourfold until the uncertainty is a tenth of the exponent, or the cap
+        from ridechaos.analysis._lyapunov import extended_exponents
+
+        e = extended_exponents([v], vehicle, road, numerics)
+        extended = {"lle": jsonable(e["lle"][0]), "uncertainty": jsonable(e["uncertainty"][0]),
+                    "periods": int(e["periods"][0]), "converged": bool(e["converged"][0]),
+                    "stopped_by": "uncertainty below a tenth of |lle|" if e["converged"][0]
+                    else "the cap on the record's length"}  # fmt: skip
     return {
         "speed_kmh": speed_kmh,
         "class": cls,
@@ -31,6 +42,7 @@ def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
         "closed_curve_score": jsonable(ds["closed_curve_score"].values[0]),
         "spectrum": [jsonable(x) for x in spectrum],
         "zero_one_K": None if k01 is None else jsonable(k01),
+        "lle_extended": extended,
         "status": "ok" if int(ds["status"].values[0]) == 0 else "diverged",
         "first_period": int(ds["first_period"].values[0]),
         "section": section_json(sec, STATE_NAMES),
