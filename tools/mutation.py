@@ -180,6 +180,10 @@ MUTANTS = [
            "    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den",
            "    half = z * math.sqrt(p * (1 - p) / n) / den", "basin fractions' interval: the "
            "plain Wald width in the Wilson centre"),
+    Mutant("M45", "analysis", "analysis/_lyapunov.py",
+           "            if np.isfinite(est[k]) and err[k] < rel * abs(est[k]):",
+           "            if np.isfinite(est[k]) and err[k] < rel:",
+           "extended exponent: absolute instead of relative convergence"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
            "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
 ]  # fmt: skip
