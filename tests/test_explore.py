@@ -78,15 +78,19 @@ def test_explorer_in_a_browser(server, tmp_path):
                                ".data.x.length > 0", timeout=180_000)  # fmt: skip
         before = page.evaluate(SRC, "poincare_source")
 
-        # move the speed: type 61.5 km/h into the speed box
+        # move the speed: type 61.5 km/h into the speed box; the browser's own clock times the
+        # key press to the new data's arrival (Playwright's round trips would add their own)
+        page.evaluate("() => { window.__t = []; Bokeh.documents[0].get_model_by_name("
+                      "'poincare_source').change.connect(() => window.__t.push("
+                      "performance.now())); }")  # fmt: skip
         speed = page.locator("input").first
-        t0 = time.perf_counter()
         speed.fill("61.5")
+        t_press = page.evaluate("() => performance.now()")
         speed.press("Enter")
         page.wait_for_function("(b) => { const x = Bokeh.documents[0].get_model_by_name("
                                "'poincare_source').data.x; return x.length > 0 && x[0] !== b; }",
                                arg=before[0], timeout=60_000)  # fmt: skip
-        redraw = time.perf_counter() - t0
+        redraw = (page.evaluate("() => window.__t[window.__t.length - 1]") - t_press) / 1e3
         page.get_by_text("61.5 km/h").first.wait_for(timeout=30_000)
         server_ms = page.get_by_text("computed in").first.inner_text().split("computed in")[1]
         x = np.array(page.evaluate(SRC, "poincare_source"))
@@ -123,7 +127,7 @@ def test_explorer_in_a_browser(server, tmp_path):
         page.screenshot(path=str(shot), full_page=True)
         assert shot.stat().st_size > 50_000
         browser.close()
-    print(f"speed change to redrawn Poincaré map: {redraw * 1e3:.0f} ms in the browser; "
+    print(f"key press to the new Poincaré data in the page: {redraw * 1e3:.0f} ms; "
           f"server: {server_ms}")
 
 

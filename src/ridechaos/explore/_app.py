@@ -146,6 +146,12 @@ def build_app(initial: dict | None = None):
             show_error(exc)
             return
         state["last"] = d
+        with pn.io.hold():  # every view's change goes out in one message: one redraw
+            _draw(d, veh, road, num, t_start)
+
+    def _draw(d, veh, road, num, t_start):
+        import time
+
         i = STATE_NAMES.index(w["var"].value)
         sec = d["section"]
         src["poincare_source"].data = {"x": sec[:, i], "y": sec[:, i + 1 if i % 2 == 0 else i - 1]}
