@@ -105,3 +105,13 @@ def test_bad_road_input_is_one_line_and_exit_2(args, hint, tmp_path):
     assert len(lines) == 1 and hint in lines[0], res.stderr
     assert "Traceback" not in res.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_road_summary_rms_is_over_distance(tmp_path):
+    """One 100 mm x 3.7 m circular hump on 53.7 m of road: the r.m.s. over distance, not over
+    the knots (which cluster on the hump)."""
+    obj = json.loads(_cli("road", "watts", "--json", "--no-files").stdout)
+    road = R.preset("watts")
+    s = np.linspace(road.s[0], road.end, 2_000_001)
+    want = np.sqrt(np.mean(road.height(s) ** 2))
+    assert obj["rms_m"] == pytest.approx(want, rel=1e-4)

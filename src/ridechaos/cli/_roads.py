@@ -41,6 +41,15 @@ def _write_profile(path: Path, road) -> Path:
     return path
 
 
+def _rms(road) -> float:
+    """The r.m.s. height over distance (exact for the piecewise-linear profile; knots cluster
+    on curved humps, so a mean over knots would overweight them)."""
+    import numpy as np
+
+    z0, z1, h = road.z[:-1], road.z[1:], np.diff(road.s)
+    return float(np.sqrt(np.sum(h * (z0 * z0 + z0 * z1 + z1 * z1) / 3) / road.length))
+
+
 def _summary(road, g: float = 9.81) -> dict:
     import numpy as np
 
@@ -49,7 +58,7 @@ def _summary(road, g: float = 9.81) -> dict:
     return {
         "name": road.name, "recipe": road.recipe, "from_m": float(road.s[0]), "to_m": road.end,
         "knots": int(road.s.size), "max_height_m": float(np.max(road.z)),
-        "min_height_m": float(np.min(road.z)), "rms_m": float(np.sqrt(np.mean(road.z**2))),
+        "min_height_m": float(np.min(road.z)), "rms_m": _rms(road),
         "max_convex_curvature_1_per_m": convex,
         "point_follower_lift_off_kmh": (3.6 * math.sqrt(g / convex)) if convex > 0 else None,
     }  # fmt: skip
@@ -106,6 +115,14 @@ def road(road_text, envelope, out, no_files, as_json):
 
 
 def _speeds(speeds, v_from, v_to, step):
+    out = _speed_list(speeds, v_from, v_to, step)
+    if max(out) > 1000:
+        raise click.BadParameter(f"speeds must be at most 1000 km/h, got {max(out):g}",
+                                 param_hint="--speeds" if speeds else "--to")  # fmt: skip
+    return out
+
+
+def _speed_list(speeds, v_from, v_to, step):
     if speeds:
         out = []
         for part in speeds.split(","):
