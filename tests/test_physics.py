@@ -331,6 +331,33 @@ def test_divergence_by_each_limit(index, value, expect):
         assert np.all(np.isnan(ds["section"].values[0, -1]))
 
 
+@pytest.mark.parametrize("index, value, expect", [
+    (0, 0.25, "ok"), (0, 0.35, "diverged"), (2, 0.25, "ok"), (2, 0.35, "diverged"),
+    (4, -0.25, "ok"), (6, 0.35, "diverged"),
+])  # fmt: skip
+def test_the_physical_range_is_the_vehicles(index, value, expect):
+    """The limits are values of the vehicle (here 0.3 m and 0.3 rad), in both kernels, and the
+    explanation names the quantity against the vehicle's own limit."""
+    from ridechaos.integrate._roads import explain_divergence
+
+    y0 = np.zeros(8)
+    y0[index] = value
+    veh = rc.Vehicle(force_law="linear", k_f1=1.0, k_r1=1.0, k_f2=1.0, k_r2=1.0, x_max=0.3,
+                     theta_max=0.3)  # fmt: skip
+    num = rc.Numerics(steps_per_period=16, transient=0.0, periods=2)
+    ds = rc.strobe_sweep([50.0], veh, rc.HumpField(h=0.0), num, y0=y0)
+    assert ("ok" if ds["status"].values[0] == 0 else "diverged") == expect
+    hist = rc.simulate_history(50.0, veh, rc.HumpField(h=0.0), num, y0=y0)
+    assert hist.attrs["status"] == expect
+    if expect == "diverged":
+        y = np.array([y0, np.full(8, np.nan)])
+        assert "0.3" in explain_divergence(np.array([0.0, 0.01]), y, veh)
+    with pytest.raises(ValueError, match="theta_max"):
+        rc.Vehicle(theta_max=0.6)
+    with pytest.raises(ValueError, match="x_max"):
+        rc.Vehicle(x_max=0.0)
+
+
 # -- two code paths, over random configurations ----------------------------------------------
 
 @settings(max_examples=12, deadline=None)

@@ -28,6 +28,8 @@ _VEHICLE_HELP = {
     "g": "gravity [m/s^2]",
     "stop_jounce": "bump-stop clearance in compression from the static position [m] (inf: none)",
     "stop_rebound": "rebound-stop clearance in extension from the static position [m] (inf: none)",
+    "x_max": "a displacement beyond this has left the physical range [m]",
+    "theta_max": "a pitch beyond this has left the physical range [rad], at most 0.5",
 }  # fmt: skip
 _NOT_FLAGS = ("force_law", "stop_table")
 

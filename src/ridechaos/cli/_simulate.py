@@ -122,7 +122,8 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
     if status != "ok":
         from ridechaos.integrate._roads import explain_divergence
 
-        result["reason"] = explain_divergence(history["time"].values, history["state"].values)
+        result["reason"] = explain_divergence(history["time"].values, history["state"].values,
+                                              vehicle)  # fmt: skip
     result["section"] = section_json(sec, STATE_NAMES)
     result["configuration"] = json.loads(section_ds.attrs["configuration"])
     if not no_files:

@@ -94,7 +94,7 @@ def ride_over_road(road, speeds, vehicle: Vehicle = Vehicle(), seat_offset: floa
         if st == "ok":
             row.update(pass_measures(t, y, s, v, vehicle, road, seat_offset))
         else:
-            row["reason"] = explain_divergence(t, y)
+            row["reason"] = explain_divergence(t, y, vehicle)
         rows.append(row)
         if progress is not None:
             progress(j + 1, ds.sizes["speed"])

@@ -184,7 +184,7 @@ def integrate_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, d
                     for q in range(L.N_STATE):
                         sec_y[n_sec, q] = y[q]
                     n_sec += 1
-        if out_of_range(y[0], y[2], y[4], y[6]):
+        if out_of_range(p, 0, y[0], y[2], y[4], y[6]):
             status = STATUS_DIVERGED
             break
         if rec_every > 0 and (i + 1) % rec_every == 0 and n_hist < hist_t.shape[0]:

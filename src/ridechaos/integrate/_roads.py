@@ -121,11 +121,13 @@ def status_name(code: int) -> str:
     return Status(int(code)).name.lower()
 
 
-def explain_divergence(t, y) -> str:
+def explain_divergence(t, y, vehicle=None) -> str:
     """Which quantity left the physical range, when, and by how much: read from the last
     recorded samples of a diverged run."""
-    names = (("body heave x_b", 0, X_MAX, "m"), ("pitch theta", 2, THETA_MAX, "rad"),
-             ("front wheel x_f", 4, X_MAX, "m"), ("rear wheel x_r", 6, X_MAX, "m"))  # fmt: skip
+    xm = X_MAX if vehicle is None else vehicle.x_max
+    tm = THETA_MAX if vehicle is None else vehicle.theta_max
+    names = (("body heave x_b", 0, xm, "m"), ("pitch theta", 2, tm, "rad"),
+             ("front wheel x_f", 4, xm, "m"), ("rear wheel x_r", 6, xm, "m"))  # fmt: skip
     good = np.all(np.isfinite(y), axis=1)
     if not np.any(good):
         return "left the physical range at once"

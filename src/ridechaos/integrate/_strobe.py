@@ -150,7 +150,7 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                     _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
                                    zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
             for j in range(nl):
-                if alive[j] and out_of_range(y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
+                if alive[j] and out_of_range(pb, j, y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
                     alive[j] = False
                     for q in range(L.N_STATE):
                         y[j, q] = 0.0
@@ -217,7 +217,7 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
                 _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
                                zf1, zf2, zf4, zr1, zr2, zr4, L.N_STATE + 1)  # fmt: skip
         for j in range(L.N_STATE + 1):
-            if out_of_range(y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
+            if out_of_range(pb, j, y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
                 return STATUS_DIVERGED
         for i in range(L.N_STATE):
             for q in range(L.N_STATE):

@@ -219,7 +219,7 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                     for c in range(8):
                         tm[q, c] += h6 * (d1[q, c] + 2.0 * (d2[q, c] + d3[q, c]) + d4[q, c])
                 tr += h6 * (t1 + 2.0 * (t2 + t3) + t4)
-                if out_of_range(y[0], y[2], y[4], y[6]):
+                if out_of_range(p, i, y[0], y[2], y[4], y[6]):
                     ok = False
                     break
             if not ok:

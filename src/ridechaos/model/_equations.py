@@ -20,8 +20,8 @@ _S11, _S13, _S15 = -1 / 39916800, 1 / 6227020800, -1 / 1307674368000
 _C2, _C4, _C6, _C8 = -1 / 2, 1 / 24, -1 / 720, 1 / 40320
 _C10, _C12, _C14, _C16 = -1 / 3628800, 1 / 479001600, -1 / 87178291200, 1 / 20922789888000
 
-THETA_MAX = 0.5  # rad; beyond it the polynomial sin/cos are not trusted and the run diverged
-X_MAX = 1.0  # m; a displacement this large means the model has left its physical range
+THETA_MAX = L.THETA_VALID  # rad; beyond it the polynomial sin/cos are not trusted
+X_MAX = 1.0  # m; the default displacement limit of a vehicle (``Vehicle.x_max``)
 
 
 @nb.njit(inline="always", cache=True)
@@ -243,10 +243,12 @@ def rk4_step(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, h,
 
 
 @nb.njit(inline="always", cache=True)
-def out_of_range(y0, y2, y4, y6):
-    """True when the state left the physical range (or is not finite)."""
-    ok = (abs(y0) <= X_MAX) and (abs(y2) <= THETA_MAX) and (abs(y4) <= X_MAX) and (
-        abs(y6) <= X_MAX)  # fmt: skip
+def out_of_range(p, j, y0, y2, y4, y6):
+    """True when the state left the vehicle's physical range (``Vehicle.x_max`` for the
+    displacements, ``Vehicle.theta_max`` for the pitch) or is not finite."""
+    xm = p[L.X_LIMIT, j]
+    ok = (abs(y0) <= xm) and (abs(y2) <= p[L.THETA_LIMIT, j]) and (abs(y4) <= xm) and (
+        abs(y6) <= xm)  # fmt: skip
     return not ok  # NaN fails every comparison, so it is caught here too
 
 

@@ -30,7 +30,13 @@ N_STOP_KNOTS = 7
 STOP_X = STOP0 + 2  # N_STOP_KNOTS compressions (m)
 STOP_F = STOP_X + N_STOP_KNOTS  # forces (N)
 STOP_M = STOP_F + N_STOP_KNOTS  # slopes dF/dx (N/m)
-N_PARAM = STOP_M + N_STOP_KNOTS
+# The physical range: a run whose displacement passes X_LIMIT (m) or whose pitch passes
+# THETA_LIMIT (rad) has left it. Values of the vehicle; the pitch limit may not pass
+# THETA_VALID, where the kernels' polynomial sine and cosine stop being exact.
+X_LIMIT = STOP_M + N_STOP_KNOTS
+THETA_LIMIT = X_LIMIT + 1
+THETA_VALID = 0.5
+N_PARAM = THETA_LIMIT + 1
 
 # The force laws differ only in data: spring force -k spow(S - D), tyre force k spow(T - e) - c e'
 # with S, T the static compressions (preloaded) or 0 (equilibrium, linear), gravity g or 0,

@@ -69,6 +69,8 @@ class Vehicle:
     stop_jounce: float = math.inf
     stop_rebound: float = math.inf
     stop_table: tuple = CHRONO_STOP_TABLE
+    x_max: float = 1.0
+    theta_max: float = L.THETA_VALID
 
     def __post_init__(self) -> None:
         for name in ("stop_jounce", "stop_rebound"):
@@ -78,6 +80,13 @@ class Vehicle:
             if not (isinstance(value, int | float) and value > 0 and not math.isnan(value)):
                 raise ValueError(f"{name} (the clearance before the stop engages) must be > 0 m "
                                  f"or inf for no stop, got {value!r}")  # fmt: skip
+        if not (isinstance(self.x_max, int | float) and math.isfinite(self.x_max)
+                and self.x_max > 0):  # fmt: skip
+            raise ValueError(f"x_max (the displacement that leaves the physical range) must be a "
+                             f"finite number > 0 m, got {self.x_max!r}")  # fmt: skip
+        if not (isinstance(self.theta_max, int | float) and 0 < self.theta_max <= L.THETA_VALID):
+            raise ValueError(f"theta_max must be in (0, {L.THETA_VALID}] rad (beyond it the "
+                             f"kernels' sine and cosine are not exact), got {self.theta_max!r}")
         table = tuple(tuple(float(v) for v in row) for row in self.stop_table)
         xs = [r[0] for r in table]
         fs = [r[1] for r in table]
@@ -169,6 +178,7 @@ class Vehicle:
         p[L.INV_MF], p[L.INV_MR] = 1.0 / self.m_f, 1.0 / self.m_r
         if active is not None:
             p[L.GAIN0 : L.GAIN0 + 2 * L.N_STATE] = active.gains.ravel()
+        p[L.X_LIMIT], p[L.THETA_LIMIT] = self.x_max, self.theta_max
         p[L.STOP_JOUNCE], p[L.STOP_REBOUND] = self.stop_jounce, self.stop_rebound
         if self.has_stops:  # (SciPy's PCHIP only where a stop can engage)
             p[L.STOP_X : L.STOP_X + L.N_STOP_KNOTS], p[L.STOP_F : L.STOP_F + L.N_STOP_KNOTS], \

@@ -217,7 +217,7 @@ def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decim
     if status != "ok":
         from ridechaos.integrate._roads import explain_divergence
 
-        out["reason"] = explain_divergence(th, y)
+        out["reason"] = explain_divergence(th, y, vehicle)
         return out, None
     m = pass_measures(th, y, s, vv, vehicle, road)
     p, fast, act = _pack_vehicles(vehicle, 1, None)
