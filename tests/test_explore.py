@@ -131,6 +131,7 @@ def test_explorer_in_a_browser(server, tmp_path):
           f"server: {server_ms}")
 
 
+@pytest.mark.slow
 def test_server_survives_a_client_that_leaves_mid_computation(server):
     """Start a bifurcation window, close the page while it computes, then a new page loads and
     works."""
