@@ -54,6 +54,7 @@ def test_near_a_fold_60_s_leaves_runs_unsettled_and_240_s_settles_them_all():
     assert long["attractors"][0]["stable"]
 
 
+@pytest.mark.slow
 def test_basins_command(tmp_path):
     res = subprocess.run([sys.executable, "-m", "ridechaos", "basins", "--speed", "40",
                           "--samples", "32", "--json", "--out", str(tmp_path / "b")],

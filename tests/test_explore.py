@@ -67,6 +67,7 @@ def _simulate_section(speed: float) -> dict:
     return json.loads(res.stdout)["section"]
 
 
+@pytest.mark.slow
 def test_explorer_in_a_browser(server, tmp_path):
     with sync_api.sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])

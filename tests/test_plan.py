@@ -107,6 +107,7 @@ def test_bad_plan_input_is_one_line_and_exit_2(args, hint, tmp_path):
     assert not (tmp_path / "x").exists() or not any((tmp_path / "x").iterdir())
 
 
+@pytest.mark.slow
 def test_plan_command_writes_the_profile_and_the_comparison(tmp_path):
     out = tmp_path / "p"
     res = subprocess.run([sys.executable, "-m", "ridechaos", "plan", "--vehicle", "passenger-car",
