@@ -13,19 +13,8 @@ from ridechaos.io._files import check_writable, write_text
 from ridechaos.units import kmh_to_ms
 
 from ._common import Progress, exact_kmh, kmh_grid
+from ._common import clean_json as _clean
 from ._options import with_model
-
-
-def _clean(obj):
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, float | np.floating):
-        return float(obj) if np.isfinite(obj) else None
-    if isinstance(obj, np.integer | np.bool_):
-        return obj.item()
-    return obj
 
 
 @click.command()

@@ -82,3 +82,16 @@ def _decimals(x: float) -> int:
         places = len(mant.split(".")[1]) if "." in mant else 0
         return min(12, max(0, places - int(exp)))
     return min(12, len(text.split(".")[1].rstrip("0"))) if "." in text else 0
+
+
+def clean_json(obj):
+    """``obj`` with NumPy scalars made plain and non-finite floats made ``None`` (strict JSON)."""
+    if isinstance(obj, dict):
+        return {k: clean_json(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [clean_json(v) for v in obj]
+    if isinstance(obj, float | np.floating):
+        return float(obj) if np.isfinite(obj) else None
+    if isinstance(obj, np.integer | np.bool_):
+        return obj.item()
+    return obj

@@ -12,6 +12,7 @@ import click
 from ridechaos.io._files import atomic_path, check_writable, write_text
 
 from ._common import Progress, kmh_grid
+from ._common import clean_json as _clean
 from ._options import apply_config, vehicle_options
 
 ROAD_HELP = ("a preset (paper, uk-round-top, watts, uk-sinusoidal, flat-top-table, speed-cushion,"
@@ -244,17 +245,3 @@ def ride(road_text, envelope, speeds, v_from, v_to, step, seat_offset, settle, r
         for f in result.get("files", []):
             click.echo(f"wrote {f}")
     return 0
-
-
-def _clean(obj):
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, float | np.floating):
-        return float(obj) if np.isfinite(obj) else None
-    if isinstance(obj, np.integer | np.bool_):
-        return obj.item()
-    return obj

@@ -26,10 +26,11 @@ MEASURES = ("a_w_seat", "vdv_seat", "mtvv_seat", "crest_factor_seat", "a_w_pitch
             "lift_off_s_rear", "compression_max_m", "extension_max_m")  # fmt: skip
 
 
-def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) -> dict:
-    """The measures of one pass from its history ``t`` (s), states ``y`` (n, 8), front-axle
-    positions ``s`` (m) at speed ``v`` (m/s)."""
-    fs = 1.0 / float(np.median(np.diff(t)))
+def pass_signals(y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) -> dict:
+    """The time series a pass is judged by, from its states ``y`` (n, 8) at front-axle
+    positions ``s`` (m) and speed(s) ``v`` (m/s, scalar or per sample): ``a_body``, ``a_pitch``,
+    ``a_seat`` (unweighted), ``load`` (n, 2) tyre loads (N), ``static`` (2,), ``ratio`` (n, 2),
+    ``d`` (n, 2) suspension extensions from the static position and ``on_stop`` (n, 2)."""
     wb = vehicle.wheelbase
     zf, zfd = road.height(s), np.asarray(road.slope(s)) * v
     zr, zrd = road.height(s - wb), np.asarray(road.slope(s - wb)) * v
@@ -39,22 +40,33 @@ def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4) 
                  *(np.ascontiguousarray(x, dtype=float) for x in (zf, zfd, zr, zrd)), out)
     a_b, a_th = out[:, 4], out[:, 5]
     th, om = y[:, 2], y[:, 3]
-    a_seat = a_b - seat_offset * (np.cos(th) * a_th - np.sin(th) * om**2)
-    seat = vibration_measures(a_seat, fs, "Wk", pad=True)
-    pitch = vibration_measures(a_th, fs, "We", pad=True)
     w_f, w_r = vehicle.static_loads
     static = np.array([w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g])
     tyre = out[:, 2:4]
     load = tyre if vehicle.force_law == "preloaded" else tyre + static
-    ratio = load / static
-    d_f = y[:, 0] - vehicle.l_f * np.sin(th) - y[:, 4]
-    d_r = y[:, 0] + vehicle.l_r * np.sin(th) - y[:, 6]
-    d = np.stack([d_f, d_r], axis=1)
+    d = np.stack([y[:, 0] - vehicle.l_f * np.sin(th) - y[:, 4],
+                  y[:, 0] + vehicle.l_r * np.sin(th) - y[:, 6]], axis=1)  # fmt: skip
+    return {"a_body": a_b, "a_pitch": a_th,
+            "a_seat": a_b - seat_offset * (np.cos(th) * a_th - np.sin(th) * om**2),
+            "load": load, "static": static, "ratio": load / static, "d": d,
+            "on_stop": (-d > vehicle.stop_jounce) | (d > vehicle.stop_rebound)}  # fmt: skip
+
+
+def pass_measures(t, y, s, v, vehicle: Vehicle, road, seat_offset: float = 0.4,
+                  signals: dict | None = None) -> dict:  # fmt: skip
+    """The measures of one pass from its history ``t`` (s), states ``y`` (n, 8), front-axle
+    positions ``s`` (m) at speed(s) ``v`` (m/s); ``signals`` from :func:`pass_signals` when the
+    caller has them already."""
+    fs = 1.0 / float(np.median(np.diff(t)))
+    sig = pass_signals(y, s, v, vehicle, road, seat_offset) if signals is None else signals
+    a_b, load, static, ratio, d = sig["a_body"], sig["load"], sig["static"], sig["ratio"], sig["d"]
+    on_stop = sig["on_stop"]
+    seat = vibration_measures(sig["a_seat"], fs, "Wk", pad=True)
+    pitch = vibration_measures(sig["a_pitch"], fs, "We", pad=True)
     total = math.hypot(seat["a_w"], PITCH_FACTOR * pitch["a_w"])
-    # stop contacts and the share of the free travel used (free: up to the stops' clearances)
+    # the share of the free travel used (free: up to the stops' clearances)
     jounce = np.max(-d, axis=0)
     rebound = np.max(d, axis=0)
-    on_stop = (-d > vehicle.stop_jounce) | (d > vehicle.stop_rebound)
     share = np.maximum(jounce / vehicle.stop_jounce, rebound / vehicle.stop_rebound)
     return {
         "a_w_seat": seat["a_w"], "vdv_seat": seat["vdv"], "mtvv_seat": seat["mtvv"],

@@ -80,9 +80,8 @@ def stretch_table(road, vehicle: Vehicle, limits: PlanLimits, grid: PlanGrid):
     """Cost and admissibility of every stretch at every grid speed, from batched constant-speed
     passes: ``(s_edges, speeds_ms, energy[k, i], admissible[k, i], why[k, i])``."""
     from ridechaos.comfort._iso2631 import weighted_signal
-    from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.comfort._road import pass_signals
     from ridechaos.integrate._roads import road_runs
-    from ridechaos.model._equations import forces_along
 
     n_v = int(math.floor((limits.v_max_kmh - limits.v_min_kmh) / grid.dv_kmh + 1e-9)) + 1
     kmh = limits.v_min_kmh + grid.dv_kmh * np.arange(n_v)
@@ -93,38 +92,25 @@ def stretch_table(road, vehicle: Vehicle, limits: PlanLimits, grid: PlanGrid):
     n_k = max(1, int(math.ceil((s1 - s0) / grid.ds - 1e-9)))
     edges = s0 + grid.ds * np.arange(n_k + 1)
     ds = road_runs(road, v, vehicle, settle=0.0, record_rate=grid.record_rate)
-    p, fast, act = _pack_vehicles(vehicle, 1, None)
-    w_f, w_r = vehicle.static_loads
-    static = np.array([w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g])
     energy = np.zeros((n_k, v.size))
     peak = np.zeros((n_k, v.size))
     low = np.full((n_k, v.size), np.inf)
     stop = np.zeros((n_k, v.size), dtype=bool)
     ok_run = ds["status"].values == 0
     fs = grid.record_rate
-    wb = vehicle.wheelbase
     for i in range(v.size):
         n = int(ds["n_samples"].values[i])
         y = ds["state"].values[i, :n]
         s = ds["position"].values[i, :n]
         if not ok_run[i]:
             continue
-        out = np.empty((n, 6))
-        args = [road.height(s), road.slope(s) * v[i], road.height(s - wb), road.slope(s - wb) * v[i]]
-        forces_along(np.ascontiguousarray(p.T), fast, act, np.ascontiguousarray(y),
-                     *(np.ascontiguousarray(a, dtype=float) for a in args), out)  # fmt: skip
-        th, om = y[:, 2], y[:, 3]
-        a_seat = out[:, 4] - 0.4 * (np.cos(th) * out[:, 5] - np.sin(th) * om**2)
-        aw = weighted_signal(a_seat, fs, "Wk", pad=True)
-        load = out[:, 2:4] if vehicle.force_law == "preloaded" else out[:, 2:4] + static
-        ratio = np.min(load / static, axis=1)
-        d_f = y[:, 0] - vehicle.l_f * np.sin(th) - y[:, 4]
-        d_r = y[:, 0] + vehicle.l_r * np.sin(th) - y[:, 6]
-        on_stop = ((-d_f > vehicle.stop_jounce) | (d_f > vehicle.stop_rebound)
-                   | (-d_r > vehicle.stop_jounce) | (d_r > vehicle.stop_rebound))  # fmt: skip
+        sig = pass_signals(y, s, v[i], vehicle, road)
+        aw = weighted_signal(sig["a_seat"], fs, "Wk", pad=True)
+        ratio = np.min(sig["ratio"], axis=1)
+        on_stop = np.any(sig["on_stop"], axis=1)
         k = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, n_k - 1)
         energy[:, i] = np.bincount(k, aw * aw / fs, minlength=n_k)
-        np.maximum.at(peak[:, i], k, np.abs(out[:, 4]) / vehicle.g)
+        np.maximum.at(peak[:, i], k, np.abs(sig["a_body"]) / vehicle.g)
         np.minimum.at(low[:, i], k, ratio)
         np.logical_or.at(stop[:, i], k, on_stop)
     # the body rings on after a hump: a stretch's verdict holds for the stretch before it too
@@ -198,10 +184,8 @@ def smooth_profile(edges, vb, a_max: float, jerk_max: float, dt: float = 0.01):
 def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decimate=None):
     """One continuous simulation of a speed history ``v(t)`` (m/s) over the road: the measures
     and the check of every constraint at every sample."""
-    from ridechaos.comfort._road import pass_measures
+    from ridechaos.comfort._road import pass_measures, pass_signals
     from ridechaos.integrate import Numerics, simulate_history
-    from ridechaos.integrate._api import _pack_vehicles
-    from ridechaos.model._equations import forces_along
     from ridechaos.speed import SpeedTable
 
     prof = SpeedTable(t=tuple(t), v=tuple(np.maximum(v, 0.05)))
@@ -219,42 +203,28 @@ def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decim
 
         out["reason"] = explain_divergence(th, y, vehicle)
         return out, None
-    m = pass_measures(th, y, s, vv, vehicle, road)
-    p, fast, act = _pack_vehicles(vehicle, 1, None)
-    wb = vehicle.wheelbase
-    f = np.empty((s.size, 6))
-    args = [road.height(s), road.slope(s) * vv, road.height(s - wb), road.slope(s - wb) * vv]
-    forces_along(np.ascontiguousarray(p.T), fast, act, np.ascontiguousarray(y),
-                 *(np.ascontiguousarray(a, dtype=float) for a in args), f)  # fmt: skip
-    w_f, w_r = vehicle.static_loads
-    static = np.array([w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g])
-    load = f[:, 2:4] if vehicle.force_law == "preloaded" else f[:, 2:4] + static
+    sig = pass_signals(y, s, vv, vehicle, road)
+    m = pass_measures(th, y, s, vv, vehicle, road, signals=sig)
+    a_body, ratio = sig["a_body"], sig["ratio"]
     acc_t = np.gradient(v, t)
     jerk = np.gradient(acc_t, t)
     checks = {
         "speed_limit": bool(np.all(ms_to_kmh(v) <= limits.v_max_kmh + 1e-6)),
         "acceleration": bool(np.all(np.abs(acc_t) <= limits.a_max * 1.001)),
         "jerk": bool(np.all(np.abs(jerk) <= limits.jerk_max * 1.01)),
-        "peak_acceleration": bool(np.all(np.abs(f[:, 4]) <= limits.peak_accel_g * vehicle.g)),
-        "tyre_load": bool(np.all(load / static > limits.min_load_ratio)),
-        "stops": bool(limits.allow_stops or (m["stop_contact_s_front"] == 0
-                                             and m["stop_contact_s_rear"] == 0)),
+        "peak_acceleration": bool(np.all(np.abs(a_body) <= limits.peak_accel_g * vehicle.g)),
+        "tyre_load": bool(np.all(ratio > limits.min_load_ratio)),
+        "stops": bool(limits.allow_stops or not np.any(sig["on_stop"])),
     }  # fmt: skip
-    th_ = y[:, 2]
-    d_f = y[:, 0] - vehicle.l_f * np.sin(th_) - y[:, 4]
-    d_r = y[:, 0] + vehicle.l_r * np.sin(th_) - y[:, 6]
-    on_stop = ((-d_f > vehicle.stop_jounce) | (d_f > vehicle.stop_rebound)
-               | (-d_r > vehicle.stop_jounce) | (d_r > vehicle.stop_rebound))  # fmt: skip
-    bad = (np.abs(f[:, 4]) > limits.peak_accel_g * vehicle.g) | np.any(
-        load / static <= limits.min_load_ratio, axis=1)  # fmt: skip
+    bad = (np.abs(a_body) > limits.peak_accel_g * vehicle.g) | np.any(
+        ratio <= limits.min_load_ratio, axis=1)  # fmt: skip
     if not limits.allow_stops:
-        bad |= on_stop
+        bad |= np.any(sig["on_stop"], axis=1)
     out.update(m)
     out["checks"] = checks
     out["all_constraints_hold"] = all(checks.values())
-    out["min_load_ratio"] = float(np.min(load / static))
-    trace = {"t": th, "s": s, "v": vv, "a_body": f[:, 4], "load_ratio": load / static,
-             "violation": bad}
+    out["min_load_ratio"] = float(np.min(ratio))
+    trace = {"t": th, "s": s, "v": vv, "a_body": a_body, "load_ratio": ratio, "violation": bad}
     return out, trace
 
 
