@@ -21,7 +21,7 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _interval(xb, t):
     n = xb.shape[0] - 1
     i = np.searchsorted(xb, t, side="right") - 1
@@ -81,7 +81,7 @@ def _substep(p, fast, act, y, s, t, h, xb, cv, wheelbase, zf0, slope_f, sf0, zr0
     return r, s + h / 6.0 * (v1 + 4.0 * vm + v4)
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _stop_side(p, y0, y2, y4, y6, k):
     """Which side of stop switch ``k`` (0/1 front jounce/rebound, 2/3 rear) the state is on."""
     sth, _ = small_sin_cos(y2)
@@ -94,7 +94,7 @@ def _stop_side(p, y0, y2, y4, y6, k):
     return d > p[L.STOP_REBOUND, 0]
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _stop_crossed(p, y, r):
     """True when a step from ``y`` to ``r`` engages or releases a stop."""
     for k in range(4):

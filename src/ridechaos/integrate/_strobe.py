@@ -20,7 +20,7 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _on_field(m, nh):
     if m < 0:
         return 0.0
@@ -29,7 +29,7 @@ def _on_field(m, nh):
     return 1.0
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
                    nl):  # fmt: skip
     for j in range(nl):  # the block's lanes in use (W but in a last, partly filled block)
@@ -50,7 +50,7 @@ def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf
         y[j, 7] = r[7]
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
     """Road input of sub-step ``k`` of period ``n``: slopes and the heights at its start,
     midpoint and end, each axle switched off outside the hump field (``strobe_kernel`` has the

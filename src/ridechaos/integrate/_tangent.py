@@ -16,7 +16,7 @@ from ridechaos.model import _layout as L
 from ridechaos.model._equations import forces, out_of_range, small_sin_cos, stop_stiffness
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _dspow(x, n, fast, fast_n):
     """d/dx of sign(x) |x|**n = n |x|**(n - 1)."""
     ax = abs(x)
@@ -29,7 +29,7 @@ def _dspow(x, n, fast, fast_n):
     return n * ax ** (n - 1.0)
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _spow_plain(x, n, fast, fast_n):
     ax = abs(x)
     if fast:
@@ -126,7 +126,7 @@ def jacobian_rows(p, j, fast, act, y, zf, zfd, zr, zrd, jr):
 
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _stage(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out):
     """One RK4 stage: ``k = f(y)`` and ``dk = (df/dy) tm``; returns ``(on_f, on_r, dd_f, dd_r,
     tr J)``."""

@@ -24,7 +24,7 @@ THETA_MAX = L.THETA_VALID  # rad; beyond it the polynomial sin/cos are not trust
 X_MAX = 1.0  # m; the default displacement limit of a vehicle (``Vehicle.x_max``)
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def small_sin_cos(x):
     """sin and cos of a pitch angle ``|x| <= 0.5`` by Taylor polynomials (vectorisable)."""
     x2 = x * x
@@ -35,7 +35,7 @@ def small_sin_cos(x):
     return s, c
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def _spow(x, n, fast, fast_n):
     """sign(x) |x|**n. With ``fast`` (a compile-time constant at every call site) the exact
     square-root forms for n = 1.5 (``fast_n == 2``) and n = 1.25 (``fast_n == 1``)."""
@@ -116,7 +116,7 @@ def _stop(p, j, d):
     return 0.0
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     """Suspension forces ``F_f, F_r`` (tension positive), tyre forces ``P_f, P_r`` (pushing
     the wheel up) and ``sin, cos`` of the pitch: SPEC section 1.
@@ -170,7 +170,7 @@ def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     return f_f, f_r, pt_f, pt_r, sth, cth
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def accelerations(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     """Accelerations ``(x_b'', theta'', x_f'', x_r'')`` of SPEC section 1 (arguments as for
     :func:`forces`)."""
@@ -186,7 +186,7 @@ def accelerations(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, 
     return a_b, a_th, a_f, a_r
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def rk4_step(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, h,
              zf1, zf2, zf3, zf4, zfd1, zfd2, zfd3, zfd4,
              zr1, zr2, zr3, zr4, zrd1, zrd2, zrd3, zrd4):  # fmt: skip
@@ -242,7 +242,7 @@ def rk4_step(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, h,
     )
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(forceinline=True, cache=True)
 def out_of_range(p, j, y0, y2, y4, y6):
     """True when the state left the vehicle's physical range (``Vehicle.x_max`` for the
     displacements, ``Vehicle.theta_max`` for the pitch) or is not finite."""
