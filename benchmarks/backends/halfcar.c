@@ -1,7 +1,8 @@
 /* The half car of ridechaos (preloaded law, Table 2 exponents 1.25 / 1.5) at constant speed:
  * the same RK4 with the same per-period road table, stroboscopic samples out. A plain C
- * reference for the benchmark: lanes of a block innermost (vectorised by the compiler),
- * blocks over the cores with OpenMP. Build: gcc -O3 -march=native -fopenmp -shared -fPIC. */
+ * reference for the benchmark: struct-of-arrays lanes Y[8][W] of a block innermost, vectorised by
+ * the compiler (check with gcc -fopt-info-vec or clang -Rpass=loop-vectorize), blocks over the
+ * cores with OpenMP. Build: gcc -O3 -march=native -fno-math-errno -fopenmp -shared -fPIC. */
 #include <math.h>
 #include <stddef.h>
 
@@ -31,9 +32,10 @@ static inline void acc(const double *p, double y0, double y1, double y2, double 
     double tcf = p[TF] - ef, tcr = p[TR] - er;
     double ptf = p[KF1] * tcf * sqrt(sqrt(fabs(tcf))) - p[CF1] * edf;
     double ptr = p[KR1] * tcr * sqrt(sqrt(fabs(tcr))) - p[CR1] * edr;
-    /* branch-free selects, so the lane loop has no control flow and vectorises */
-    ptf = fmax(ptf, 0.0) * (double)(tcf > 0.0);
-    ptr = fmax(ptr, 0.0) * (double)(tcr > 0.0);
+    /* branch-free selects, so the lane loop has no control flow and vectorises; not fmax:
+     * its NaN rules have no vector instruction, and gcc then keeps the whole loop scalar */
+    ptf = (ptf > 0.0 ? ptf : 0.0) * (double)(tcf > 0.0);
+    ptr = (ptr > 0.0 ? ptr : 0.0) * (double)(tcr > 0.0);
     double cf = p[CF2D] + (p[CF2U] - p[CF2D]) * (double)(ddf > 0.0);
     double cr = p[CR2D] + (p[CR2U] - p[CR2D]) * (double)(ddr > 0.0);
     double ff = fsf + cf * ddf;

@@ -23,13 +23,21 @@ def run_ridechaos(w: Workload):
 
 
 # -- plain C ------------------------------------------------------------------------------------
-def build_c() -> ctypes.CDLL:
-    out = Path(tempfile.mkdtemp()) / "libhalfcar.so"
-    # -fno-math-errno: sqrt must not set errno, or the lane loop has a branch and stays scalar
-    subprocess.run(["gcc", "-O3", "-march=native", "-fno-math-errno", "-fopenmp", "-shared", "-fPIC",
-                    str(HERE / "halfcar.c"), "-o", str(out), "-lm"], check=True)  # fmt: skip
+C_FLAGS = ["-O3", "-march=native", "-fno-math-errno", "-fopenmp", "-shared", "-fPIC"]
+
+
+def build_c(compiler: str = "gcc", extra=(), source: str = "halfcar.c") -> ctypes.CDLL:
+    """Compile ``backends/<source>`` with ``compiler`` and load it. ``-fno-math-errno``: sqrt
+    must not set errno, or the lane loop has a branch and stays scalar. clang links OpenMP
+    through libgomp here (its own libomp is a separate package)."""
+    out = Path(tempfile.mkdtemp()) / "lib.so"
+    flags = list(C_FLAGS) + list(extra)
+    if compiler.startswith("clang"):
+        flags = [f if f != "-fopenmp" else "-fopenmp=libgomp" for f in flags]
+    subprocess.run([compiler, *flags, str(HERE / source), "-o", str(out), "-lm"], check=True)
     lib = ctypes.CDLL(str(out))
-    lib.strobe.restype = None
+    if hasattr(lib, "strobe"):
+        lib.strobe.restype = None
     return lib
 
 

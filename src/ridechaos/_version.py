@@ -1,6 +1,3 @@
-from importlib.metadata import PackageNotFoundError, version
+"""The package version (read by the build from here, so start-up needs no metadata lookup)."""
 
-try:
-    __version__ = version("ridechaos")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
+__version__ = "0.1.0"

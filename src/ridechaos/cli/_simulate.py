@@ -82,8 +82,8 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
     At constant speed the section is y(nT), T = (S1 + S2)/v, for n = ceil(transient/T), ...;
     for a profile it is the state each time the front axle reaches a hump start.
     """
-    from ridechaos.integrate import simulate_history, simulate_pass, strobe_sweep
-    from ridechaos.io import jsonable, save_dataset, section_json
+    from ridechaos.integrate import simulate_history, simulate_pass
+    from ridechaos.io import jsonable, section_json
 
     if decimate is not None and decimate < 1:
         raise click.BadParameter("must be >= 1", param_hint="--decimate")
@@ -98,40 +98,59 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
         if not (math.isfinite(speed) and speed > 0):
             raise click.BadParameter(f"must be a speed > 0 km/h, got {speed}",
                                      param_hint="--speed")  # fmt: skip
+        from ridechaos.integrate import configuration, run_strobe, section_times, strobe_dataset
+
         v = kmh_to_ms(speed)
-        section_ds = strobe_sweep([v], vehicle, road, numerics)
-        sec = section_ds["section"].values[0]
-        status = "ok" if int(section_ds["status"].values[0]) == 0 else "diverged"
-        result.update(speed_kmh=speed, period_s=road.period / v,
-                      first_period=int(section_ds["first_period"].values[0]),
-                      section_time=[jsonable(t) for t in section_ds["section_time"].values[0]])
-        history = simulate_history(v, vehicle, road, numerics, decimate=decimate)
+        # the arrays first: the dataset (xarray, 0.7 s of imports) and the time history are
+        # made only when they are written or needed to explain a divergence
+        out_arrays = run_strobe([v], vehicle, road, numerics)
+        sec = out_arrays[0][0]
+        n0 = out_arrays[3]
+        status = "ok" if int(out_arrays[2][0]) == 0 else "diverged"
+        result.update(speed_kmh=speed, period_s=road.period / v, first_period=int(n0[0]),
+                      section_time=[jsonable(t) for t in section_times([v], n0, road, numerics)[0]])
+        configuration_ = configuration(vehicle, road, numerics, None, lyapunov=False)
+
+        def section_ds():
+            return strobe_dataset([v], out_arrays, vehicle, road, numerics)
+
+        def history():
+            return simulate_history(v, vehicle, road, numerics, decimate=decimate)
+
         title = f"{speed:g} km/h, {vehicle.force_law} law, h = {road.h * 1e3:g} mm"
     else:
         prof = _profile(profile, k, lead_in, ramp_from, ramp_to, ramp_duration, table)
-        section_ds = simulate_pass(prof, vehicle, road, numerics)
-        sec = section_ds["section"].values
-        status = section_ds.attrs["status"]
+        pass_ds = simulate_pass(prof, vehicle, road, numerics)
+        sec = pass_ds["section"].values
+        status = pass_ds.attrs["status"]
         result.update(profile_settings=prof.to_dict(),
-                      section_time=[jsonable(t) for t in section_ds["section_time"].values],
+                      section_time=[jsonable(t) for t in pass_ds["section_time"].values],
                       section_speed_kmh=[jsonable(x)
-                                         for x in section_ds["section_speed_kmh"].values])
-        history = simulate_history(prof, vehicle, road, numerics, decimate=decimate)
+                                         for x in pass_ds["section_speed_kmh"].values])
+        configuration_ = json.loads(pass_ds.attrs["configuration"])
+
+        def section_ds():
+            return pass_ds
+
+        def history():
+            return simulate_history(prof, vehicle, road, numerics, decimate=decimate)
+
         title = f"{profile} pass, {vehicle.force_law} law, h = {road.h * 1e3:g} mm"
     result["status"] = status
+    hist = history() if (status != "ok" or not no_files) else None
     if status != "ok":
         from ridechaos.integrate._roads import explain_divergence
 
-        result["reason"] = explain_divergence(history["time"].values, history["state"].values,
-                                              vehicle)  # fmt: skip
+        result["reason"] = explain_divergence(hist["time"].values, hist["state"].values, vehicle)
     result["section"] = section_json(sec, STATE_NAMES)
-    result["configuration"] = json.loads(section_ds.attrs["configuration"])
+    result["configuration"] = configuration_
     if not no_files:
+        from ridechaos.io import save_dataset
         from ridechaos.plot import plot_history, save_figure
 
         folder = Path(out)
-        nc = save_dataset(section_ds, folder / "simulate.nc", groups={"history": history})
-        figs = save_figure(plot_history(history, title=title), folder / "time_history",
+        nc = save_dataset(section_ds(), folder / "simulate.nc", groups={"history": hist})
+        figs = save_figure(plot_history(hist, title=title), folder / "time_history",
                            formats=("png",))  # fmt: skip
         result["files"] = [str(nc)] + [str(p) for p in figs]
     if as_json:

@@ -11,6 +11,8 @@ from ridechaos.integrate._numerics import Numerics, Status
 __getattr__, __dir__, _names = lazy(__name__, {
     "strobe_sweep": "ridechaos.integrate._api",
     "run_strobe": "ridechaos.integrate._api",
+    "strobe_dataset": "ridechaos.integrate._api",
+    "section_times": "ridechaos.integrate._api",
     "simulate_pass": "ridechaos.integrate._api",
     "simulate_history": "ridechaos.integrate._api",
     "configuration": "ridechaos.integrate._api",

@@ -10,7 +10,6 @@ import json
 import math
 
 import numpy as np
-import xarray as xr
 
 from ridechaos._version import __version__
 from ridechaos.integrate._numerics import Numerics, Status
@@ -207,10 +206,26 @@ def strobe_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpFie
         configuration and the package version.
     """
     v = np.atleast_1d(np.asarray(speeds, dtype=float))
-    section, final, status, n0, stretch = run_strobe(v, vehicle, road, numerics, y0, active,
-                                                     lyapunov)  # fmt: skip
-    period = road.period / v
-    times = (n0[:, None] + np.arange(numerics.periods)[None, :]) * period[:, None]
+    out = run_strobe(v, vehicle, road, numerics, y0, active, lyapunov)
+    return strobe_dataset(v, out, vehicle, road, numerics, active, lyapunov)
+
+
+def section_times(speeds, n0, road: HumpField, numerics: Numerics) -> np.ndarray:
+    """The times ``n T`` (s) of the recorded samples, (speed, sample), from ``run_strobe``'s
+    ``n0``."""
+    period = road.period / np.atleast_1d(np.asarray(speeds, dtype=float))
+    return (n0[:, None] + np.arange(numerics.periods)[None, :]) * period[:, None]
+
+
+def strobe_dataset(speeds, out, vehicle: Vehicle, road: HumpField, numerics: Numerics,
+                   active: ActiveForces | None = None, lyapunov: bool = False) -> xr.Dataset:
+    """The dataset of :func:`strobe_sweep` from the arrays ``out`` that :func:`run_strobe`
+    returned for the same arguments."""
+    import xarray as xr
+
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    section, final, status, n0, stretch = out
+    times = section_times(v, n0, road, numerics)
     cfg = configuration(vehicle, road, numerics, active, lyapunov=bool(lyapunov))
     extra = {}
     if lyapunov:
@@ -301,6 +316,8 @@ def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
     attrs = _attrs(cfg, "variable-speed pass")
     attrs["status"] = Status(int(status[0])).name.lower()
     attrs["time_step"] = dt
+    import xarray as xr
+
     return xr.Dataset(
         {
             "section": (("sample", "variable"), sec_y[0, :n]),
@@ -384,6 +401,8 @@ def simulate_history(profile: SpeedProfile | float, vehicle: Vehicle = Vehicle()
     attrs = _attrs(cfg, "time history")
     attrs["status"] = Status(int(status)).name.lower()
     attrs["time_step"] = dt
+    import xarray as xr
+
     return xr.Dataset(
         {
             "state": (("time", "variable"), hy[:nh]),
