@@ -2,7 +2,10 @@
 
 Trajectories are processed in blocks of ``W`` lanes; the loop over the lanes of a block is the
 innermost loop and every lane's RK4 step is computed in registers, so the compiler vectorises
-across trajectories. Blocks run in parallel over the cores. Memory holds only the recorded
+across trajectories. A block's states are stored variable first, ``y[q, lane]``, like its
+parameters ``pb[slot, lane]``, so the vector loads and stores are contiguous (lane first cost
+1.5x: 21.8 against 14.8 ns per step). The lane loop is inlined by LLVM (``forceinline``), not by
+Numba's own inliner, which took a minute of the first-run compile. Blocks run in parallel over the cores. Memory holds only the recorded
 samples: it grows with trajectories x recorded periods, never with steps.
 """
 
@@ -37,17 +40,17 @@ def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf
         zfd = slope_f * vv[j]
         zrd = slope_r * vv[j]
         r = rk4_step(pb, j, fast, act,
-                     y[j, 0], y[j, 1], y[j, 2], y[j, 3], y[j, 4], y[j, 5], y[j, 6], y[j, 7], h,
+                     y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j], y[6, j], y[7, j], h,
                      zf1, zf2, zf2, zf4, zfd, zfd, zfd, zfd,
                      zr1, zr2, zr2, zr4, zrd, zrd, zrd, zrd)  # fmt: skip
-        y[j, 0] = r[0]
-        y[j, 1] = r[1]
-        y[j, 2] = r[2]
-        y[j, 3] = r[3]
-        y[j, 4] = r[4]
-        y[j, 5] = r[5]
-        y[j, 6] = r[6]
-        y[j, 7] = r[7]
+        y[0, j] = r[0]
+        y[1, j] = r[1]
+        y[2, j] = r[2]
+        y[3, j] = r[3]
+        y[4, j] = r[4]
+        y[5, j] = r[5]
+        y[6, j] = r[6]
+        y[7, j] = r[7]
 
 
 @nb.njit(forceinline=True, cache=True)
@@ -96,7 +99,7 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     n_sub = frac.shape[0]
     for b in nb.prange(n_blocks):
         pb = np.empty((L.N_PARAM, W))
-        y = np.empty((W, L.N_STATE))
+        y = np.empty((L.N_STATE, W))
         vv = np.empty(W)
         dtl = np.empty(W)
         first = np.empty(W, dtype=np.int64)
@@ -111,9 +114,9 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
             for q in range(L.N_PARAM):
                 pb[q, j] = p[idx, q]
             for q in range(L.N_STATE):
-                y[j, q] = y0[idx, q]
+                y[q, j] = y0[idx, q]
                 if u <= j < nl:
-                    y[j, q] += d0 * scale[q] / math.sqrt(L.N_STATE)
+                    y[q, j] += d0 * scale[q] / math.sqrt(L.N_STATE)
             vv[j] = v[idx]
             dtl[j] = ds / v[idx]
             first[j] = n0[idx]
@@ -124,10 +127,10 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                 m = n - first[j]
                 if idx < m_total and 0 <= m < n_rec:
                     for q in range(L.N_STATE):
-                        section[idx, m, q] = y[j, q] if alive[j] else np.nan
+                        section[idx, m, q] = y[q, j] if alive[j] else np.nan
                     if m == n_rec - 1:
                         for q in range(L.N_STATE):
-                            final[idx, q] = y[j, q] if alive[j] else np.nan
+                            final[idx, q] = y[q, j] if alive[j] else np.nan
             if n == n_last:
                 break
             for k in range(n_sub):
@@ -150,16 +153,16 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                     _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
                                    zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
             for j in range(nl):
-                if alive[j] and out_of_range(pb, j, y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
+                if alive[j] and out_of_range(pb, j, y[0, j], y[2, j], y[4, j], y[6, j]):
                     alive[j] = False
                     for q in range(L.N_STATE):
-                        y[j, q] = 0.0
+                        y[q, j] = 0.0
             if lyap:
                 for j in range(u):
                     js = j + u
                     dist = 0.0
                     for q in range(L.N_STATE):
-                        dq = (y[js, q] - y[j, q]) / scale[q]
+                        dq = (y[q, js] - y[q, j]) / scale[q]
                         dist += dq * dq
                     dist = math.sqrt(dist)
                     idx = b * per_block + j
@@ -170,11 +173,11 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                     if dist > 0.0 and alive[js]:
                         f = d0 / dist
                         for q in range(L.N_STATE):
-                            y[js, q] = y[j, q] + f * (y[js, q] - y[j, q])
+                            y[q, js] = y[q, j] + f * (y[q, js] - y[q, j])
                     else:  # restart a lost shadow
                         alive[js] = True
                         for q in range(L.N_STATE):
-                            y[js, q] = y[j, q] + d0 * scale[q] / math.sqrt(L.N_STATE)
+                            y[q, js] = y[q, j] + d0 * scale[q] / math.sqrt(L.N_STATE)
         for j in range(u):
             idx = b * per_block + j
             status[idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
@@ -192,16 +195,16 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
     """
     n_sub = frac.shape[0]
     pb = np.empty((L.N_PARAM, W))
-    y = np.empty((W, L.N_STATE))
+    y = np.empty((L.N_STATE, W))
     vv = np.empty(W)
     dtl = np.empty(W)
     for j in range(W):
         for q in range(L.N_PARAM):
             pb[q, j] = p[q]
         for q in range(L.N_STATE):
-            y[j, q] = y0[q]
+            y[q, j] = y0[q]
         if 1 <= j <= L.N_STATE:
-            y[j, j - 1] += d0 * scale[j - 1]
+            y[j - 1, j] += d0 * scale[j - 1]
         vv[j] = v
         dtl[j] = ds / v
     d = np.empty((L.N_STATE, L.N_STATE))
@@ -217,16 +220,16 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
                 _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
                                zf1, zf2, zf4, zr1, zr2, zr4, L.N_STATE + 1)  # fmt: skip
         for j in range(L.N_STATE + 1):
-            if out_of_range(pb, j, y[j, 0], y[j, 2], y[j, 4], y[j, 6]):
+            if out_of_range(pb, j, y[0, j], y[2, j], y[4, j], y[6, j]):
                 return STATUS_DIVERGED
         for i in range(L.N_STATE):
             for q in range(L.N_STATE):
-                d[q, i] = (y[i + 1, q] - y[0, q]) / scale[q]
+                d[q, i] = (y[q, i + 1] - y[q, 0]) / scale[q]
         qm, rm = np.linalg.qr(d)
         m = n + 1 - n0
         for i in range(L.N_STATE):
             if 0 <= m < n_rec:
                 logs[m, i] = math.log(abs(rm[i, i]) / d0)
             for q in range(L.N_STATE):
-                y[i + 1, q] = y[0, q] + d0 * qm[q, i] * scale[q]
+                y[q, i + 1] = y[q, 0] + d0 * qm[q, i] * scale[q]
     return STATUS_OK
