@@ -3,8 +3,10 @@
 - ``python -c pass`` against ``ridechaos --help`` and ``ridechaos simulate --help`` (best of 10);
 - in a fresh virtual environment with ridechaos installed from this checkout (unless
   ``--no-venv``): the first ``ridechaos simulate --speed 54.2 --json --no-files`` (every kernel
-  it needs compiled and cached), the second one (loaded from the cache), and the first
-  ``ridechaos reproduce --quick`` up to its first line of output.
+  it needs compiled and cached), the second one (loaded from the cache), the same for
+  ``analyze --json``, and, with an empty cache again, the first ``ridechaos reproduce --quick``:
+  its first line, its first result (the second line: the first stage is done, its kernels
+  compiled) and its whole run.
 
 Run:  python benchmarks/startup.py [--no-venv]
 """
@@ -31,15 +33,17 @@ def best_of(cmd, n=10, env=None):
     return best
 
 
-def first_line_time(cmd, env, cwd):
+def line_times(cmd, env, cwd, n_lines=2):
+    """Seconds until each of the first ``n_lines`` lines of output, then until the end."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env=env, cwd=cwd)  # fmt: skip
-    line = proc.stdout.readline()
-    t_first = time.perf_counter() - t0
-    proc.kill()
+    out = []
+    for line in proc.stdout:
+        if len(out) < n_lines:
+            out.append((time.perf_counter() - t0, line.strip()[:60]))
     proc.wait()
-    return t_first, line.strip()[:70]
+    return out, time.perf_counter() - t0
 
 
 def main() -> None:
@@ -66,14 +70,20 @@ def main() -> None:
         env.pop("NUMBA_CACHE_DIR", None)
         env["XDG_CACHE_HOME"] = str(Path(tmp) / "cache")  # an empty kernel cache: a first run
         rc = str(venv / "bin" / "ridechaos")
-        cmd = [rc, "simulate", "--speed", "54.2", "--json", "--no-files"]
-        for label in ("first simulate --json", "second simulate --json"):
-            t0 = time.perf_counter()
-            subprocess.run(cmd, check=True, capture_output=True, env=env, cwd=tmp)
-            print(f"{label:25s}: {time.perf_counter() - t0:7.1f} s")
-        t, line = first_line_time([rc, "reproduce", "--quick", "--out", str(Path(tmp) / "r")],
+        for what in (["simulate"], ["analyze"]):
+            cmd = [rc, *what, "--speed", "54.2", "--json", "--no-files"]
+            for n in ("first", "second"):
+                t0 = time.perf_counter()
+                subprocess.run(cmd, check=True, capture_output=True, env=env, cwd=tmp)
+                label = f"{n} {what[0]} --json"
+                print(f"{label:25s}: {time.perf_counter() - t0:7.1f} s")
+        # a fresh cache again: the main job as a new user meets it
+        env["XDG_CACHE_HOME"] = str(Path(tmp) / "cache2")
+        lines, total = line_times([rc, "reproduce", "--quick", "--out", str(Path(tmp) / "r")],
                                   env, tmp)  # fmt: skip
-        print(f"reproduce, first output  : {t:7.1f} s  ({line!r})")
+        for (t, line), label in zip(lines, ("first output", "first result")):
+            print(f"reproduce, {label:14s}: {t:7.1f} s  ({line!r})")
+        print(f"reproduce --quick, all   : {total:7.1f} s  (compiling every kernel it uses)")
 
 
 if __name__ == "__main__":

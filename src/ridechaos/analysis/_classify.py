@@ -12,7 +12,6 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 CLASSES = ("period-n", "quasi-periodic", "chaotic", "transient", "undetermined", "diverged")
 DISPLACEMENTS = (0, 2, 4, 6)  # x_b, theta, x_f, x_r in the state vector
@@ -159,6 +158,8 @@ def closed_curve(samples, roughness: float = 1.5, max_gap: float = np.pi / 3):
     order = np.argsort(np.arctan2(xy[:, 1], xy[:, 0]))
     ring = xy[order]
     chain = np.sum(np.linalg.norm(np.diff(np.vstack([ring, ring[:1]]), axis=0), axis=1))
+    from scipy.spatial import ConvexHull, QhullError  # 0.17 s of import: only for a ring
+
     try:
         hull = ConvexHull(xy)
     except QhullError:

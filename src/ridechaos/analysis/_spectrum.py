@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import welch
 
 
 def power_spectrum(x, fs: float, *, nperseg: int | None = None):
@@ -25,6 +24,8 @@ def power_spectrum(x, fs: float, *, nperseg: int | None = None):
     x = np.asarray(x, dtype=float)
     if nperseg is None:
         nperseg = 2 ** int(np.floor(np.log2(max(8, min(len(x), 4096)))))
+    from scipy.signal import welch  # 0.4 s of import: only where a spectrum is made
+
     return welch(x - x.mean(), fs=fs, nperseg=nperseg, scaling="density")
 
 
