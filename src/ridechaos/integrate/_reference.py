@@ -8,8 +8,6 @@ every requested output time, and DOP853 integrates each smooth piece on its own.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from ridechaos._numba import nb
 from ridechaos.integrate._api import _pack_vehicles, constant_profile
@@ -55,6 +53,9 @@ def reference_solve(profile: SpeedProfile, t_eval, vehicle: Vehicle = Vehicle(),
     t_end = float(t_eval.max())
     s0 = road.start
     s_end = s0 + ppval(xb, cs, t_end)
+
+    from scipy.integrate import solve_ivp  # SciPy loads only where the reference runs
+    from scipy.optimize import brentq
 
     def time_at(s):
         if s <= s0:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ridechaos.analysis import constant_sweep, halfcar_spectrum, zero_one_test
+from ridechaos.analysis import halfcar_spectrum, zero_one_test
 from ridechaos.io import jsonable, section_json
 from ridechaos.model import STATE_NAMES
 from ridechaos.model._layout import DISPLACEMENT_NAMES as FOUR  # noqa: F401  (re-exported)
@@ -13,11 +13,18 @@ from ridechaos.units import kmh_to_ms
 
 
 def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
-    """The JSON-able evidence and class of one speed."""
+    """The JSON-able evidence and class of one speed (the classifier of ``constant_sweep`` on
+    its arrays: no dataset is made, so no xarray is imported)."""
+    from ridechaos.analysis._bifurcation import classify_arrays, thresholds_json
+    from ridechaos.analysis._classify import Thresholds
+    from ridechaos.integrate import configuration, run_strobe
+
     v = kmh_to_ms(speed_kmh)
-    ds = constant_sweep([v], vehicle, road, numerics)
-    sec = ds["section"].values[0]
-    cls = str(ds["motion_class"].values[0])
+    section, _, status, n0, stretch = run_strobe([v], vehicle, road, numerics, lyapunov=True)
+    thresholds = Thresholds()
+    c = classify_arrays([v], stretch, section, status, vehicle, road, thresholds)
+    sec = section[0]
+    cls = str(c["motion_class"][0])
     spectrum, _ = halfcar_spectrum(v, vehicle, road, numerics)
     k01 = zero_one_test(sec[:, 0]) if sec.shape[0] >= 100 and cls != "diverged" else None
     extended = None
@@ -31,23 +38,24 @@ def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
                     "periods": int(e["periods"][0]), "converged": bool(e["converged"][0]),
                     "stopped_by": "uncertainty below a tenth of |lle|" if e["converged"][0]
                     else "the cap on the record's length"}  # fmt: skip
+    cfg = configuration(vehicle, road, numerics, None, lyapunov=True, sweep_mode="independent")
     return {
         "speed_kmh": speed_kmh,
         "class": cls,
-        "period": int(ds["period"].values[0]) if cls.startswith("period-") else None,
-        "reason": str(ds["reason"].values[0]),
-        "lle": jsonable(ds["lle"].values[0]),
-        "lle_uncertainty": jsonable(ds["lle_uncertainty"].values[0]),
-        "section_drift": jsonable(ds["section_drift"].values[0]),
-        "closed_curve_score": jsonable(ds["closed_curve_score"].values[0]),
+        "period": int(c["period"][0]) if cls.startswith("period-") else None,
+        "reason": str(c["reason"][0]),
+        "lle": jsonable(c["lle"][0]),
+        "lle_uncertainty": jsonable(c["lle_uncertainty"][0]),
+        "section_drift": jsonable(c["section_drift"][0]),
+        "closed_curve_score": jsonable(c["closed_curve_score"][0]),
         "spectrum": [jsonable(x) for x in spectrum],
         "zero_one_K": None if k01 is None else jsonable(k01),
         "lle_extended": extended,
-        "status": "ok" if int(ds["status"].values[0]) == 0 else "diverged",
-        "first_period": int(ds["first_period"].values[0]),
+        "status": "ok" if int(status[0]) == 0 else "diverged",
+        "first_period": int(n0[0]),
         "section": section_json(sec, STATE_NAMES),
-        "thresholds": json.loads(ds.attrs["thresholds"]),
-        "configuration": json.loads(ds.attrs["configuration"]),
+        "thresholds": json.loads(thresholds_json(thresholds, c["lle_floor"])),
+        "configuration": json.loads(json.dumps(cfg, sort_keys=True)),
     }
 
 
