@@ -211,3 +211,47 @@ def test_asymmetric_damper_multipliers_converge_at_fourth_order_with_split_steps
     sys_plain, _ = _asymmetric_damper(False)
     plain = np.sort_complex(an.periodic_orbit(sys_plain, [0, 0], period=period, steps=128).multipliers)
     assert np.max(np.abs(plain - ref)) > 100 * errs[-1]
+
+
+def test_quasi_static_reading_rides_the_continued_orbit():
+    """The quasi-static reading of the reproduction: the period-1 orbit followed by Newton
+    along the pass's direction, each speed simulated from the orbit in the periodic regime. On
+    the paper's humps it is the orbit itself (no drift), and the sequential sweep's sections
+    (60 s transients) end on it up to the transient's remainder."""
+    from ridechaos.analysis._bifurcation import quasi_static_sweep
+
+    speeds = rc.kmh_to_ms(np.array([35.0, 55.0, 75.0, 95.0]))
+    qs = quasi_static_sweep(speeds, mode="down")
+    assert list(qs["speed_kmh"].values) == [95.0, 75.0, 55.0, 35.0]
+    assert qs["from_orbit"].all() and set(qs["motion_class"].values) == {"period-1"}
+    assert float(qs["section_drift"].max()) < 1e-12
+    assert float(qs["orbit_max_modulus"].max()) < 1.0
+    seq = an.constant_sweep(speeds, mode="down")
+    scale = np.max(np.abs(seq["section"].values[:, -1]), axis=0)
+    err = np.abs(qs["section"].values[:, -1] - seq["section"].values[:, -1]) / scale
+    assert err.max() < 1e-5
+    assert qs.attrs["reading"] == "continuation"
+
+
+def test_quasi_static_reading_leaves_an_orbit_that_lost_stability():
+    """On 50 mm humps the period-1 orbit loses stability near 28 km/h (the torus of the test
+    above): from there on a slow pass cannot ride it, and the reading is the sequential sweep.
+    A finite field has no orbit: the reading is the sequential sweep throughout, the same bits."""
+    from ridechaos.analysis._bifurcation import quasi_static_sweep
+
+    road = rc.HumpField(h=0.05)
+    speeds = rc.kmh_to_ms(np.array([25.0, 26.0, 27.0, 28.0, 29.0]))
+    qs = quasi_static_sweep(speeds, road=road, mode="up")
+    on = qs["from_orbit"].values
+    k = int(np.argmin(on))
+    assert on[:k].all() and not on[k:].any() and 0 < k < on.size
+    assert qs["orbit_max_modulus"].values[k] >= 1.0
+    assert np.all(qs["orbit_max_modulus"].values[:k] < 1.0)
+    assert "period-1" not in set(qs["motion_class"].values[k:])
+    finite = rc.HumpField(n_humps=40)
+    few = rc.kmh_to_ms(np.array([40.0, 60.0]))
+    num = rc.Numerics(transient=2.0, periods=20)
+    a = quasi_static_sweep(few, road=finite, numerics=num, mode="up")
+    b = an.constant_sweep(few, road=finite, numerics=num, mode="up")
+    assert not a["from_orbit"].any()
+    np.testing.assert_array_equal(a["section"].values, b["section"].values)

@@ -110,7 +110,7 @@ MUTANTS = [
            "            cr += 0.0", "variable-speed path splits rear steps at the wrong place"),
     # -- analysis ------------------------------------------------------------------------------
     Mutant("M19", "analysis", "analysis/_bifurcation.py",
-           'period_s = road.period / ds["speed"].values', 'period_s = 1.0 / ds["speed"].values',
+           "period_s = road.period / np.atleast_1d(", "period_s = 1.0 / np.atleast_1d(",
            "Lyapunov time base T = 1/v instead of L_p/v"),
     Mutant("M20", "analysis", "analysis/_classify.py", "    if lle > band:",
            "    if lle > band and period == 0:", "a periodic-looking section overrides chaos"),
@@ -186,8 +186,15 @@ MUTANTS = [
            "            if np.isfinite(est[k]) and err[k] < rel * abs(est[k]):",
            "            if np.isfinite(est[k]) and err[k] < rel:",
            "extended exponent: absolute instead of relative convergence"),
-    Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        section_ds",
-           "        v = speed\n        section_ds", "simulate takes km/h for m/s"),
+    Mutant("M46", "analysis", "analysis/_bifurcation.py",
+           "        parts.append(run_strobe(v[:n_ok], vehicle, shifted, one_period,",
+           "        parts.append(run_strobe(v[:n_ok], vehicle, road, one_period,",
+           "quasi-static reading: the orbit started before the rear axle is on the humps"),
+    Mutant("M47", "analysis", "analysis/_bifurcation.py",
+           "            if not maxmod[i] < 1.0:", "            if not maxmod[i] < 1.5:",
+           "quasi-static reading rides on an orbit that lost stability"),
+    Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
+           "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip
 
 

@@ -90,10 +90,10 @@ def classify_sweep(ds: xr.Dataset, vehicle: Vehicle, road: HumpField,
 
 
 def sweep_arrays(v, vehicle: Vehicle, road: HumpField, numerics: Numerics, mode: str,
-                 chunk: int = 512, progress=None):
+                 chunk: int = 512, progress=None, y0=None):
     """``run_strobe``'s arrays with exponents over speeds ``v`` (m/s, in sweep order): in chunks
     from rest (``independent``) or one speed at a time, each from the final state of the
-    previous (``up`` / ``down``)."""
+    previous (``up`` / ``down``; the first from ``y0``, default rest)."""
     parts = []
     if mode == "independent":
         for i in range(0, v.size, chunk):
@@ -101,7 +101,7 @@ def sweep_arrays(v, vehicle: Vehicle, road: HumpField, numerics: Numerics, mode:
             if progress:
                 progress(min(i + chunk, v.size), v.size)
     else:
-        y0 = np.zeros(8)
+        y0 = np.zeros(8) if y0 is None else np.asarray(y0, dtype=float)
         for i, vi in enumerate(v):
             part = run_strobe([vi], vehicle, road, numerics, y0=y0, lyapunov=True)
             final = part[1][0]
@@ -150,4 +150,82 @@ def pass_sweep(direction: str, vehicle: Vehicle = Vehicle(), road: HumpField = H
                      v_to_kmh=v_to_kmh)  # fmt: skip
     ds = simulate_pass(prof, vehicle, road, numerics)
     ds.attrs["sweep_mode"] = direction
+    return ds
+
+
+def quasi_static_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
+                       numerics: Numerics = Numerics(), mode: str = "up",
+                       thresholds: Thresholds = Thresholds(), progress=None) -> xr.Dataset:
+    """The quasi-static reading of a slow pass from the continued period-1 orbit.
+
+    The speeds are sorted in the pass's direction (``up`` / ``down``) and the period-1 orbit is
+    followed along them by Newton, each speed started from the previous speed's orbit (the
+    first from a short run from rest). While the followed orbit is certified stable (converged
+    Newton, every ``|mu| < 1``), a slow pass rides on it: each such speed is then simulated from
+    the orbit's point (no transient, ``numerics.periods`` periods with exponents) and
+    classified like any sweep, all speeds at once. From the first speed where the followed
+    orbit is not certified on, the reading falls back to the sequential sweep of
+    :func:`constant_sweep` (each speed from the previous speed's final state, with the full
+    transient), since a slow pass leaves an orbit that lost stability.
+
+    Returns the dataset of :func:`constant_sweep` with ``orbit_max_modulus`` and
+    ``from_orbit`` (speed) added and attribute ``reading = "continuation"``.
+    """
+    from ridechaos.analysis._halfcar_orbits import HalfCarMap, _newton_batch, halfcar_orbits
+
+    if mode not in ("up", "down"):
+        raise ValueError(f"mode must be up or down, got {mode!r}")
+    v = np.sort(np.atleast_1d(np.asarray(speeds, dtype=float)))
+    if mode == "down":
+        v = v[::-1]
+    maxmod = np.full(v.size, np.nan)
+    points = np.full((v.size, 8), np.nan)
+    n_ok = 0
+    if road.n_humps is None:  # orbits live on endless fields only
+        hmap = HalfCarMap(vehicle, road, numerics)
+        first = halfcar_orbits(v[:1], vehicle, road, numerics)  # from a short run from rest
+        guess = first["point"].values[0]
+        for i, vi in enumerate(v):
+            if not np.all(np.isfinite(guess)):
+                break
+            y, conv, _ = _newton_batch(hmap, guess[None], v[i : i + 1], 1e-12, 25)
+            if not conv[0]:
+                break
+            _, mm, _, _, st = hmap.evaluate_batch(y, v[i : i + 1])
+            maxmod[i] = float(np.max(np.abs(np.linalg.eigvals(mm[0])))) if st[0] == 0 else np.nan
+            if not maxmod[i] < 1.0:
+                break
+            points[i] = guess = y[0]
+            n_ok = i + 1
+            if progress:
+                progress(i + 1, 2 * v.size)
+    parts = []
+    if n_ok:
+        # the orbit is a point of the periodic regime, where both axles are on the humps: start
+        # there (the front axle n_base periods into the field) and keep one period of transient,
+        # so the first sample's exponent has a period behind it
+        shifted = road.replace(start=road.start + HalfCarMap(vehicle, road, numerics).n_base
+                               * road.period)  # fmt: skip
+        one_period = numerics.replace(transient=road.period / float(np.max(v[:n_ok])))
+        parts.append(run_strobe(v[:n_ok], vehicle, shifted, one_period, y0=points[:n_ok],
+                                lyapunov=True))  # fmt: skip
+    if n_ok < v.size:  # sequential from where the orbit was left (or from rest)
+        y0 = parts[0][1][-1] if n_ok else None
+        if y0 is not None and not np.all(np.isfinite(y0)):
+            y0 = None
+        parts.append(sweep_arrays(v[n_ok:], vehicle, road, numerics, mode, y0=y0))
+    out = tuple(np.concatenate([p[k] for p in parts]) for k in range(5))
+    if progress:
+        progress(2 * v.size, 2 * v.size)
+    ds = strobe_dataset(v, out, vehicle, road, numerics, lyapunov=True)
+    ds.attrs["sweep_mode"] = mode
+    ds.attrs["reading"] = "continuation"
+    cfg = configuration(vehicle, road, numerics, None, lyapunov=True, sweep_mode=mode,
+                        reading="continuation")  # fmt: skip
+    ds.attrs["configuration"] = json.dumps(cfg, sort_keys=True)
+    ds = classify_sweep(ds, vehicle, road, thresholds)
+    ds["orbit_max_modulus"] = ("speed", maxmod, {
+        "long_name": "largest multiplier modulus of the followed orbit (NaN past its end)"})
+    ds["from_orbit"] = ("speed", np.arange(v.size) < n_ok, {
+        "long_name": "simulated from the continued orbit (else sequentially, full transient)"})
     return ds

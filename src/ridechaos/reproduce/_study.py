@@ -16,6 +16,7 @@ import numpy as np
 
 from ridechaos.analysis import constant_sweep, merge_classes, pass_sweep, regions
 from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
+from ridechaos.analysis._bifurcation import quasi_static_sweep
 from ridechaos.integrate import Numerics, simulate_history
 from ridechaos.io import save_dataset
 from ridechaos.io._files import atomic_path, write_text
@@ -184,8 +185,12 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
         files += save_figure(plot_bifurcation(ds_pass, figure_label=label,
                              title=f"{case['title']}, true pass (paper polynomial, k = 1)"),
                              out / f"{figure_stem(label)}_{name}_pass", FORMATS)
-        qs = _sweep(qs_grid, vehicle, road, numerics, mode, progress,
-                    f"{name}: quasi-static sweep {mode}, {len(qs_grid)} speeds")  # fmt: skip
+        # the quasi-static reading: the period-1 orbit followed by Newton in the pass's
+        # direction, each speed simulated from it (sequentially only past a lost stability)
+        bar = _stage(progress, f"{name}: quasi-static continuation {mode}, {len(qs_grid)} speeds",
+                     2 * len(qs_grid))  # fmt: skip
+        qs = quasi_static_sweep(kmh_to_ms(qs_grid), vehicle, road, numerics, mode, progress=bar)
+        bar.close()
         qs_short = _sweep(qs_grid, vehicle, road, short, mode, progress,
                           f"{name}: quasi-static {mode}, {settings.short_transient:g} s")
         files.append(save_dataset(qs, out / f"{name}_quasistatic.nc"))
