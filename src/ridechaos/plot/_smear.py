@@ -21,7 +21,7 @@ def plot_sampling_smear(speed_kmh, widths: dict, diagram: tuple, tol: float,
     a.legend(fontsize=8)
     a.grid(alpha=0.3, which="both")
     v, x = diagram
-    b.plot(v, np.asarray(x) * 1e3, ",", color="k", alpha=0.6)
+    b.plot(v, np.asarray(x) * 1e3, ",", color="k", alpha=0.6, rasterized=True)
     b.set_xlabel("speed [km/h]")
     b.set_ylabel("x_f on the section [mm]")
     b.set_title(f"section taken at the nearest step, dt = {max(widths) * 1e3:g} ms")
