@@ -255,3 +255,52 @@ def test_quasi_static_reading_leaves_an_orbit_that_lost_stability():
     b = an.constant_sweep(few, road=finite, numerics=num, mode="up")
     assert not a["from_orbit"].any()
     np.testing.assert_array_equal(a["section"].values, b["section"].values)
+
+
+def _duffing(g, w=1.2):
+    """The two-well forced Duffing oscillator y'' + 0.3 y' - y + y^3 = g cos(1.2 t)."""
+    return an.ode(lambda t, y: np.array([y[1], -0.3 * y[1] + y[0] - y[0] ** 3 + g * np.cos(w * t)]),
+                  jac=lambda t, y: np.array([[0.0, 1.0], [1 - 3 * y[0] ** 2, -0.3]]))  # fmt: skip
+
+
+def test_branch_switching_at_period_doublings_of_a_forced_duffing_oscillator():
+    """Continuing the right-well orbit in the forcing amplitude finds a period doubling; the
+    switch onto the period-2 branch gives true period-2 orbits whose two points split like the
+    pitchfork's normal form, a^2 / (g - g*) constant; that branch is stable at first and doubles
+    again further on (the start of the cascade), and a second switch gives period 4."""
+    from ridechaos.analysis._orbits import rk4_map_with_tangent
+
+    period, steps = 2 * np.pi / 1.2, 128
+    o = an.periodic_orbit(_duffing(0.2), [1.0, 0.0], period=period, steps=steps)
+    br = an.continue_orbit(_duffing, o.point, parameter="g", start=0.2, stop=0.3, period=period,
+                           steps=steps)  # fmt: skip
+    pd = [b for b in br.bifurcations if b["kind"] == "period-doubling"]
+    assert len(pd) == 1
+    g1 = pd[0]["parameter"]
+    b2 = an.switch_branch(_duffing, pd[0], stop=0.3, period=period, steps=steps, parameter="g")
+    dp = b2.parameter[1:] - g1
+    assert np.all(dp > 0)  # supercritical here: the period-2 orbits exist past g*
+    amp, ratio = [], []
+    for y, g in zip(b2.points[1:], b2.parameter[1:], strict=True):
+        p1 = rk4_map_with_tangent(_duffing(g), y, 0.0, period, steps, 1)[0]
+        p2 = rk4_map_with_tangent(_duffing(g), y, 0.0, period, steps, 2)[0]
+        assert np.max(np.abs(p2 - y)) < 1e-10
+        amp.append(np.max(np.abs(p1 - y)))
+    amp = np.array(amp)
+    assert np.all(amp > 1e-3)  # not the period-1 orbit again
+    near = dp < 1e-3
+    assert near.sum() >= 3
+    ratio = amp[near] ** 2 / dp[near]
+    assert np.ptp(ratio) < 0.01 * ratio.mean()
+    assert b2.stable[1:4].all()
+    pd2 = [b for b in b2.bifurcations if b["kind"] == "period-doubling"]
+    assert len(pd2) == 1 and g1 < pd2[0]["parameter"] < 0.3
+    b4 = an.switch_branch(_duffing, pd2[0], stop=0.3, period=period, n=2, steps=steps,
+                          parameter="g", max_points=6)  # fmt: skip
+    y, g = b4.points[2], b4.parameter[2]
+    p2 = rk4_map_with_tangent(_duffing(g), y, 0.0, period, steps, 2)[0]
+    p4 = rk4_map_with_tangent(_duffing(g), y, 0.0, period, steps, 4)[0]
+    assert np.max(np.abs(p4 - y)) < 1e-10 and np.max(np.abs(p2 - y)) > 1e-4
+    with pytest.raises(ValueError, match="period doubling"):
+        an.switch_branch(_duffing, {"kind": "fold", "parameter": 0.2, "point": [0, 0]},
+                         stop=0.3, period=period)  # fmt: skip

@@ -193,6 +193,9 @@ MUTANTS = [
     Mutant("M47", "analysis", "analysis/_bifurcation.py",
            "            if not maxmod[i] < 1.0:", "            if not maxmod[i] < 1.5:",
            "quasi-static reading rides on an orbit that lost stability"),
+    Mutant("M48", "analysis", "analysis/_orbits.py", "    e = np.real(vecs[:, k])",
+           "    e = np.real(vecs[:, 1 - k])",
+           "branch switching along the other multiplier's eigenvector"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

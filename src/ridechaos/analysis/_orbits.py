@@ -344,16 +344,26 @@ def _correct(evaluate, x_pred, t, x_prev, ds, tol, max_iter, pscale):
 
 
 def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, events_of,
-              name, locate_tol):  # fmt: skip
+              name, locate_tol, start_tangent=None):  # fmt: skip
     """Pseudo-arclength continuation from ``(y0, p0)`` towards ``p1``.
 
     The arclength is measured in scaled variables: the state over its largest component on
     the first orbit, the parameter over ``|p1 - p0|``; so ``ds`` is a fraction of the way and
     an orbit whose velocities are large does not shrink the parameter steps. ``ds0`` and
-    ``ds_max`` are in those units (fractions of the parameter span when the orbit is still)."""
-    y, m, tr, ok, res, _ = newton(evaluate, y0, p0, tol=tol, max_iter=max_iter)
-    if not ok:
-        raise ValueError(f"no periodic orbit found at {name} = {p0:g} (Newton residual {res:.2g})")
+    ``ds_max`` are in those units (fractions of the parameter span when the orbit is still).
+
+    With ``start_tangent`` (a direction in the state, at fixed parameter) ``y0`` is taken as an
+    orbit as it is (a branch point, where Newton's matrix is singular) and the first step goes
+    along that direction: branch switching."""
+    if start_tangent is None:
+        y, m, tr, ok, res, _ = newton(evaluate, y0, p0, tol=tol, max_iter=max_iter)
+        if not ok:
+            raise ValueError(f"no periodic orbit found at {name} = {p0:g} (Newton residual "
+                             f"{res:.2g})")  # fmt: skip
+    else:
+        y = np.array(y0, dtype=float)
+        py, m, tr = evaluate(y, p0)
+        res = float(np.max(np.abs(py - y)))
     d = y.size
     big = np.max(np.abs(y))
     wy = np.full(d, big if big > 0 else 1.0)
@@ -368,9 +378,13 @@ def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, e
     direction = np.sign(q1 - q0) or 1.0
     m = m * wy[None, :] / wy[:, None]
     fp = _fp(ev, ys, q0, 1e-6 * pscale)
-    t = _tangent(m, fp)
-    if np.sign(t[-1]) != direction:
-        t = -t
+    if start_tangent is None:
+        t = _tangent(m, fp)
+        if np.sign(t[-1]) != direction:
+            t = -t
+    else:
+        t = np.concatenate([np.asarray(start_tangent, dtype=float) / wy, [0.0]])
+        t /= np.linalg.norm(t)
     xs, ms, res_list = [np.concatenate([ys, [q0]])], [m], [res]
     evs = [events_of(y, p0)] if events_of else []
     ds = ds0
@@ -512,3 +526,44 @@ def continue_orbit(family: Callable, y0, *, parameter: str = "p", start: float, 
     return _continue(ev, y0, float(start), float(stop), ds0=ds, ds_max=ds_max, tol=tol,
                      max_iter=max_iter, max_points=max_points, events_of=None, name=parameter,
                      locate_tol=locate_tol)  # fmt: skip
+
+
+def switch_branch(family: Callable, bifurcation: dict, *, stop: float, period, n: int = 1,
+                  steps: int = 256, parameter: str = "p", ds: float = 0.01, ds_max: float = 0.05,
+                  tol: float = 1e-11, max_iter: int = 12, max_points: int = 2000,
+                  locate_tol: float = 1e-9) -> Branch:  # fmt: skip
+    """Switch at a period doubling of a period-``n`` branch onto the period-``2n`` branch.
+
+    ``bifurcation`` is a ``"period-doubling"`` entry of a :class:`Branch` of
+    :func:`continue_orbit` for the same ``family``, ``period``, ``n`` and ``steps``. At the
+    doubling the ``2n`` map has a pitchfork: the new branch leaves the old one along the
+    eigenvector of the multiplier ``-1`` at fixed parameter, and its two section points (one
+    orbit, ``y* +- a e`` to first order) grow like ``sqrt(|p - p*|)``. The branch is continued
+    from there towards ``stop`` by pseudo-arclength, with detection as in
+    :func:`continue_orbit` (the pitchfork itself, where the ``2n`` map has a multiplier ``+1``,
+    is not reported). Returns the period-``2n`` :class:`Branch`.
+    """
+    if bifurcation.get("kind") != "period-doubling":
+        raise ValueError(f"branch switching is for a period doubling, got {bifurcation.get('kind')!r}")
+    period_of = period if callable(period) else (lambda p, _T=float(period): _T)
+    p0 = float(bifurcation["parameter"])
+    y0 = np.asarray(bifurcation["point"], dtype=float)
+    _check_shooting(period_of(p0), n, steps)
+    if not abs(stop - p0) > 0:
+        raise ValueError("stop must differ from the period doubling's parameter")
+    _, m1, _ = _ode_evaluator(family, period_of, steps, n)(y0, p0)
+    w, vecs = np.linalg.eig(m1)
+    k = int(np.argmin(np.abs(w + 1.0)))
+    if abs(w[k] + 1.0) > 1e-3:
+        raise ValueError(f"no multiplier -1 at {parameter} = {p0:g} (nearest {w[k]:.4g})")
+    e = np.real(vecs[:, k])
+    e /= np.linalg.norm(e)
+    ev2 = _ode_evaluator(family, period_of, steps, 2 * n)
+    with np.errstate(over="ignore", invalid="ignore"):  # a rejected predictor may blow up
+        br = _continue(ev2, y0, p0, float(stop), ds0=ds, ds_max=ds_max, tol=tol,
+                       max_iter=max_iter, max_points=max_points, events_of=None, name=parameter,
+                       locate_tol=locate_tol, start_tangent=e)  # fmt: skip
+    span = abs(float(stop) - p0)
+    br.bifurcations = [b for b in br.bifurcations
+                       if not (b["kind"] == "fold" and abs(b["parameter"] - p0) < 1e-6 * span)]
+    return br
