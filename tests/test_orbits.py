@@ -304,3 +304,54 @@ def test_branch_switching_at_period_doublings_of_a_forced_duffing_oscillator():
     with pytest.raises(ValueError, match="period doubling"):
         an.switch_branch(_duffing, {"kind": "fold", "parameter": 0.2, "point": [0, 0]},
                          stop=0.3, period=period)  # fmt: skip
+
+
+def test_two_parameter_continuation_follows_mathieus_b1_curve_to_its_small_q_series():
+    """The period doubling b_1(q) of the Mathieu equation, located at q = 1 (-0.1102488170),
+    followed in (a, q) down to q = 0.01, where b_1 = 1 - q - q^2/8 + q^3/64 - q^4/1536 + ...
+    (DLMF 28.6.2), and up to q = 3, where a one-parameter continuation in a at that q locates
+    the same point (a different route: detection and regula falsi on a branch)."""
+    br = an.continue_orbit(_mathieu, [0.0, 0.0], parameter="a", start=-1.0, stop=1.0,
+                           period=np.pi, steps=256)  # fmt: skip
+    b1 = next(b for b in br.bifurcations if b["kind"] == "period-doubling")
+    down = an.continue_bifurcation(_mathieu, b1, start=1.0, stop=0.01, period=np.pi, steps=256,
+                                   names=("a", "q"))  # fmt: skip
+    assert down.reached and down.q[-1] == pytest.approx(0.01, abs=1e-12)
+    q = 0.01
+    assert down.p[-1] == pytest.approx(1 - q - q**2 / 8 + q**3 / 64 - q**4 / 1536, abs=1e-7)
+    assert np.all(np.diff(down.q) < 0) and np.all(np.diff(down.p) > 0)
+    up = an.continue_bifurcation(_mathieu, b1, start=1.0, stop=3.0, period=np.pi, steps=256,
+                                 names=("a", "q"))  # fmt: skip
+    assert up.reached and np.all(up.residual < 1e-10)
+    at3 = an.continue_orbit(lambda a: _mathieu(a, 3.0), [0.0, 0.0], parameter="a",
+                            start=up.p[-1] - 0.5, stop=up.p[-1] + 0.5, period=np.pi, steps=256)
+    pd3 = [b["parameter"] for b in at3.bifurcations if b["kind"] == "period-doubling"]
+    assert min(abs(p - up.p[-1]) for p in pd3) < 1e-9
+    for mu in up.multipliers:  # a multiplier on -1 all along
+        assert np.min(np.abs(mu + 1)) < 1e-6
+
+
+def test_two_parameter_continuation_of_a_period_doubling_of_the_forced_duffing_oscillator():
+    """The Duffing period doubling at g = 0.2656 (omega = 1.2) followed in (g, omega) to
+    omega = 1.3 (the period T = 2 pi / omega moves with it): a one-parameter continuation in g
+    at omega = 1.3 locates it at the same g to 1e-9."""
+    period = 2 * np.pi / 1.2
+    o = an.periodic_orbit(_duffing(0.2), [1.0, 0.0], period=period, steps=128)
+    br = an.continue_orbit(_duffing, o.point, parameter="g", start=0.2, stop=0.3, period=period,
+                           steps=128)  # fmt: skip
+    pd = next(b for b in br.bifurcations if b["kind"] == "period-doubling")
+    cur = an.continue_bifurcation(_duffing, pd, start=1.2, stop=1.3,
+                                  period=lambda g, w: 2 * np.pi / w, steps=128, names=("g", "w"))
+    assert cur.reached and cur.q[-1] == pytest.approx(1.3, abs=1e-12)
+    g_end = cur.p[-1]
+    assert 0.27 < g_end < 0.35
+    o2 = an.periodic_orbit(_duffing(g_end - 0.02, 1.3), cur.points[-1], period=2 * np.pi / 1.3,
+                           steps=128)  # fmt: skip
+    at = an.continue_orbit(lambda g: _duffing(g, 1.3), o2.point, parameter="g",
+                           start=g_end - 0.02, stop=g_end + 0.02, period=2 * np.pi / 1.3,
+                           steps=128)  # fmt: skip
+    pds = [b["parameter"] for b in at.bifurcations if b["kind"] == "period-doubling"]
+    assert len(pds) == 1 and abs(pds[0] - g_end) < 1e-9
+    with pytest.raises(ValueError, match="kind must be"):
+        an.continue_bifurcation(_duffing, {"kind": "grazing", "parameter": 0.2, "point": [0, 0]},
+                                start=1.2, stop=1.3, period=1.0)  # fmt: skip

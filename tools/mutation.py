@@ -196,6 +196,10 @@ MUTANTS = [
     Mutant("M48", "analysis", "analysis/_orbits.py", "    e = np.real(vecs[:, k])",
            "    e = np.real(vecs[:, 1 - k])",
            "branch switching along the other multiplier's eigenvector"),
+    Mutant("M49", "analysis", "analysis/_orbits.py",
+           "                                        period_of(x[d], x[d + 1]), steps, n)",
+           "                                        period_of(p0, start), steps, n)",
+           "two-parameter continuation: the forcing period frozen at the start"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

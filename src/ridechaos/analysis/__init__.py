@@ -18,7 +18,7 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "regions": _R, "merge_classes": _R,
     "power_spectrum": _S, "zero_one_test": _S, "harmonics": _S,
     "chaos_map": "ridechaos.analysis._maps",
-    "periodic_orbit": _O, "continue_orbit": _O, "switch_branch": _O, "bifurcation_test_functions": _O,
+    "periodic_orbit": _O, "continue_orbit": _O, "switch_branch": _O, "continue_bifurcation": _O, "bifurcation_test_functions": _O,
     "Orbit": _O, "Branch": _O,
     "halfcar_orbits": _H, "halfcar_orbit": _H, "continue_halfcar": _H, "HalfCarMap": _H,
     "CONTINUATION_PARAMETERS": _H, "stability_boundary": _H,

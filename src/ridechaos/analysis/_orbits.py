@@ -567,3 +567,133 @@ def switch_branch(family: Callable, bifurcation: dict, *, stop: float, period, n
     br.bifurcations = [b for b in br.bifurcations
                        if not (b["kind"] == "fold" and abs(b["parameter"] - p0) < 1e-6 * span)]
     return br
+
+
+# -- two-parameter continuation of a located bifurcation ------------------------------------------
+
+@dataclass
+class BifurcationCurve:
+    """A bifurcation of kind ``kind`` followed in two parameters: ``p`` (K,), ``q`` (K,) the
+    curve, ``points`` (K, d) the orbit's section point along it, ``multipliers`` (K, d),
+    ``residual`` (K,) of the extended system, ``reached``: whether ``q`` got to its stop."""
+
+    kind: str
+    p: np.ndarray
+    q: np.ndarray
+    points: np.ndarray
+    multipliers: np.ndarray
+    residual: np.ndarray
+    names: tuple = ("p", "q")
+    reached: bool = True
+
+
+def continue_bifurcation(family: Callable, bifurcation: dict, *, start: float, stop: float,
+                         period, n: int = 1, steps: int = 256, names=("p", "q"),
+                         ds: float = 0.02, ds_max: float = 0.1, tol: float = 1e-10,
+                         max_iter: int = 15, max_points: int = 400) -> BifurcationCurve:  # fmt: skip
+    """Follow a located fold, period doubling or torus of ``family(p, q)`` in two parameters.
+
+    ``bifurcation`` is an entry of a :class:`Branch` continued in ``p`` at ``q = start`` (its
+    ``parameter`` is ``p*``). The curve solves the extended system ``P^n(y; p, q) = y``,
+    ``g(M) = 0`` with ``g`` the kind's test function of the multipliers
+    (:func:`bifurcation_test_functions`), ``d + 1`` equations in ``(y, p, q)``, by
+    pseudo-arclength from ``q = start`` towards ``stop``; the extended system's Jacobian is
+    taken by central differences (it needs the test function's derivatives). ``period`` is a
+    number or a function ``period(p, q)``. Returns a :class:`BifurcationCurve`.
+    """
+    kind = bifurcation.get("kind")
+    if kind not in ("fold", "period-doubling", "torus"):
+        raise ValueError(f"kind must be fold, period-doubling or torus, got {kind!r}")
+    period_of = period if callable(period) else (lambda p, q, _T=float(period): _T)
+    p0 = float(bifurcation["parameter"])
+    _check_shooting(period_of(p0, start), n, steps)
+    if not abs(stop - start) > 0:
+        raise ValueError("start and stop must differ")
+    y0 = np.asarray(bifurcation["point"], dtype=float)
+    d = y0.size
+    big = float(np.max(np.abs(y0)))
+    w = np.concatenate([np.full(d, big if big > 0 else 1.0), [abs(stop - start)] * 2])
+
+    def g_of(z):
+        x = z * w
+        py, m, _ = rk4_map_with_tangent(family(x[d], x[d + 1]), x[:d], 0.0,
+                                        period_of(x[d], x[d + 1]), steps, n)  # fmt: skip
+        mu = sorted_multipliers(m)
+        return np.concatenate([(py - x[:d]) / w[:d], [bifurcation_test_functions(mu)[kind]]]), mu
+
+    def jac(z):
+        cols = []
+        for i in range(d + 2):
+            h = 1e-6 * (1.0 + abs(z[i]))
+            e = np.zeros(d + 2)
+            e[i] = h
+            cols.append((g_of(z + e)[0] - g_of(z - e)[0]) / (2 * h))
+        return np.array(cols).T
+
+    def newton_on(z, extra_row, extra_rhs):
+        """Newton on G(z) = 0 plus one linear condition ``extra_row . z = extra_rhs``."""
+        for _ in range(max_iter):
+            f, mu = g_of(z)
+            if not np.all(np.isfinite(f)):
+                return None
+            a = np.vstack([jac(z), extra_row])
+            rhs = -np.concatenate([f, [extra_row @ z - extra_rhs]])
+            try:
+                dz = np.linalg.solve(a, rhs)
+            except np.linalg.LinAlgError:
+                return None
+            z = z + dz
+            if np.max(np.abs(dz)) < tol * (1.0 + np.max(np.abs(z))):
+                f, mu = g_of(z)
+                return z, mu, float(np.max(np.abs(f)))
+        return None
+
+    # polish the located point at q = start (q held by the extra row)
+    z0 = np.concatenate([y0, [p0, start]]) / w
+    row_q = np.zeros(d + 2)
+    row_q[d + 1] = 1.0
+    got = newton_on(z0, row_q, start / w[d + 1])
+    if got is None:
+        raise ValueError(f"the {kind} at {names[0]} = {p0:g} could not be put on the extended "
+                         "system")  # fmt: skip
+    z, mu, res = got
+    direction = np.sign(stop - start)
+
+    def tangent(z, prev=None):
+        _, _, vt = np.linalg.svd(jac(z))
+        t = vt[-1]
+        if prev is not None:
+            return t if t @ prev >= 0 else -t
+        return t if np.sign(t[d + 1]) == direction else -t
+
+    t = tangent(z)
+    zs, mus, res_list = [z], [mu], [res]
+    reached = False
+    step = ds
+    while len(zs) < max_points:
+        pred = zs[-1] + step * t
+        got = newton_on(pred, t, t @ pred)
+        if got is None:
+            step *= 0.5
+            if step < 1e-8 * ds_max:
+                break
+            continue
+        z, mu, res = got
+        zs.append(z)
+        mus.append(mu)
+        res_list.append(res)
+        t = tangent(z, t)
+        step = min(step * 1.5, ds_max)
+        if (z[d + 1] * w[d + 1] - stop) * direction >= 0:
+            reached = True
+            # end exactly at q = stop: Newton with q held, from the chord's interpolation
+            za = zs[-2]
+            f = (stop / w[d + 1] - za[d + 1]) / (z[d + 1] - za[d + 1])
+            end = newton_on(za + f * (z - za), row_q, stop / w[d + 1])
+            if end is not None:
+                zs[-1], mus[-1], res_list[-1] = end
+            break
+    xs = np.array(zs) * w
+    return BifurcationCurve(kind=kind, p=xs[:, d], q=xs[:, d + 1], points=xs[:, :d],
+                            multipliers=np.array(mus), residual=np.array(res_list),
+                            names=tuple(names), reached=reached)  # fmt: skip
