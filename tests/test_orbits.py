@@ -355,3 +355,25 @@ def test_two_parameter_continuation_of_a_period_doubling_of_the_forced_duffing_o
     with pytest.raises(ValueError, match="kind must be"):
         an.continue_bifurcation(_duffing, {"kind": "grazing", "parameter": 0.2, "point": [0, 0]},
                                 start=1.2, stop=1.3, period=1.0)  # fmt: skip
+
+
+def test_half_car_torus_followed_in_speed_and_hump_height_meets_the_per_speed_boundary():
+    """The torus of the half car at 29.5 km/h / 43.6 mm followed in (hump height, speed) down
+    to 28 km/h: along the curve the critical pair stays on the unit circle, and at a speed on
+    it the one-parameter continuation in hump height (the map's boundary) loses stability at
+    the same height."""
+    from ridechaos.analysis._halfcar_orbits import continue_halfcar_bifurcation
+
+    v0 = rc.kmh_to_ms(29.5)
+    br = an.continue_halfcar("hump-height", 0.03, 0.06, speed=v0)
+    torus = next(b for b in br.bifurcations if b["kind"] == "torus")
+    cur = continue_halfcar_bifurcation(torus, v0, rc.kmh_to_ms(28.0))
+    assert cur.reached and len(cur.q) >= 5
+    for mu in cur.multipliers:
+        pair = mu[mu.imag > 1e-9]
+        assert np.min(np.abs(np.abs(pair) - 1)) < 1e-8
+    i = len(cur.q) // 2
+    sb = an.stability_boundary([cur.q[i]], "hump-height", 0.03, 0.07)
+    assert str(sb["loss_kind"].values[0]) == "torus"
+    assert float(sb["loss_value"].values[0]) == pytest.approx(cur.p[i], rel=1e-6)
+    assert np.all(np.diff(cur.q) < 0) and cur.p[-1] > cur.p[0]  # higher humps needed lower down

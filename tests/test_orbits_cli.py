@@ -49,8 +49,30 @@ def test_continue_writes_branch_bifurcations_and_figure(tmp_path, capsys):
      "must be a speed > 0"),
     (["continue", "--parameter", "speed", "--from", "40", "--to", "40"], "two different"),
     (["continue", "--parameter", "mass", "--from", "1", "--to", "2"], "Invalid value"),
+    (["map", "--boundary-curves"], "needs --boundary-step"),
 ])  # fmt: skip
 def test_bad_input_exit_2(argv, words, capsys, tmp_path):
-    assert main([*argv, "--out", str(tmp_path)] if argv[0] == "continue" else argv) == 2
+    assert main([*argv, "--out", str(tmp_path)] if argv[0] in ("continue", "map") else argv) == 2
     err = capsys.readouterr().err
     assert words in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_map_draws_the_boundary_traced_by_two_parameter_continuation(tmp_path, capsys):
+    """``map --boundary-step 1 --boundary-curves``: the traced curves pass through the per-speed
+    boundary points and are saved and drawn with the map."""
+    from ridechaos.io import load_dataset
+
+    out = tmp_path / "m"
+    assert main(["map", "--from", "28", "--to", "30", "--step", "1", "--values", "0.04:0.06:0.01",
+                 "--transient", "2", "--periods", "30", "--boundary-step", "1",
+                 "--boundary-curves", "--quiet", "--out", str(out)]) == 0  # fmt: skip
+    ds = load_dataset(out / "map.nc")
+    assert ds.sizes["curve"] >= 1 and set(ds["curve_kind"].values) == {"torus"}
+    cs, cv = ds["curve_speed"].values.ravel(), ds["curve_value"].values.ravel()
+    ok = np.isfinite(cs)
+    for v, h in zip(ds["boundary_speed"].values, ds["loss_value"].values, strict=True):
+        if np.isfinite(h):  # some point of a curve within 1 % of the speed span and 0.2 mm
+            near = (np.abs(cs[ok] - v) < 0.01 * 0.56) & (np.abs(cv[ok] - h) < 2e-4)
+            assert near.any()
+    assert (out / "map.png").exists()

@@ -21,7 +21,8 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "periodic_orbit": _O, "continue_orbit": _O, "switch_branch": _O, "continue_bifurcation": _O, "bifurcation_test_functions": _O,
     "Orbit": _O, "Branch": _O,
     "halfcar_orbits": _H, "halfcar_orbit": _H, "continue_halfcar": _H, "HalfCarMap": _H,
-    "CONTINUATION_PARAMETERS": _H, "stability_boundary": _H,
+    "CONTINUATION_PARAMETERS": _H, "stability_boundary": _H, "boundary_curves": _H,
+    "continue_halfcar_bifurcation": _H,
     "basins": "ridechaos.analysis._basins", "wilson_interval": "ridechaos.analysis._basins",
 })  # fmt: skip
 

@@ -307,3 +307,107 @@ def stability_boundary(speeds, parameter: str, start: float, stop: float,
                 "boundary_speed_kmh": ("boundary_speed", ms_to_kmh(v), {"units": "km/h"})},
         attrs={"boundary_parameter": parameter, "n": int(n)},
     )  # fmt: skip
+
+
+def continue_halfcar_bifurcation(bifurcation: dict, start: float, stop: float,
+                                 parameter: str = "hump-height", vehicle: Vehicle = Vehicle(),
+                                 road: HumpField = HumpField(), numerics: Numerics = Numerics(),
+                                 n: int = 1, ds: float = 0.02, ds_max: float = 0.1,
+                                 max_points: int = 400):  # fmt: skip
+    """Follow a fold / period doubling / torus of the half car's period-``n`` orbit, located by
+    :func:`continue_halfcar` in ``parameter`` (a road or vehicle parameter) at the speed
+    ``start`` (m/s), in (``parameter``, speed) up to the speed ``stop``: the stability boundary
+    as one curve, through any turn in speed (see :func:`ridechaos.analysis.continue_bifurcation`).
+    Returns a :class:`BifurcationCurve` with ``p`` the parameter and ``q`` the speed (m/s)."""
+    from ridechaos.analysis._orbits import follow_bifurcation
+
+    if parameter not in CONTINUATION_PARAMETERS or parameter == "speed":
+        raise ValueError("parameter must be a road or vehicle parameter of "
+                         f"{', '.join(k for k in CONTINUATION_PARAMETERS if k != 'speed')}")
+    if not (start > 0 and stop > 0):
+        raise ValueError("the speeds start and stop must be > 0 m/s")
+    base = HalfCarMap(vehicle, road, numerics, n)
+
+    def evaluate(y, p, v):
+        if parameter == "hump-height":
+            hm = base.with_hump_height(p)
+        else:
+            hm = HalfCarMap(*_apply(parameter, p, vehicle, road), numerics, n)
+        py, mm, _, _, st = hm.evaluate_batch(y[None], [v])
+        if st[0] != 0:
+            return np.full(8, np.nan), np.full((8, 8), np.nan)
+        return py[0], mm[0]
+
+    p0 = float(bifurcation["parameter"])  # a hump height (m) against a speed (m/s): own scales
+    return follow_bifurcation(evaluate, bifurcation, start=float(start), stop=float(stop),
+                              names=(parameter, "speed"), ds=ds, ds_max=ds_max,
+                              max_points=max_points, p_scale=abs(p0) or None)  # fmt: skip
+
+
+def boundary_curves(boundary: xr.Dataset, start: float, stop: float, vehicle: Vehicle = Vehicle(),
+                    road: HumpField = HumpField(), numerics: Numerics = Numerics(),
+                    n: int = 1, max_points: int = 200) -> xr.Dataset:  # fmt: skip
+    """The stability boundary of :func:`stability_boundary` traced as curves by two-parameter
+    continuation (:func:`continue_halfcar_bifurcation`), through any turn in speed.
+
+    A curve is seeded at each boundary point that no curve traced so far passes near (the
+    bifurcation located there again, with its orbit) and followed both ways over the
+    boundary's speed range. Returns ``curve_speed`` (m/s) and ``curve_value`` (curve,
+    curve_point; NaN-padded) and ``curve_kind`` (curve).
+    """
+    parameter = boundary.attrs["boundary_parameter"]
+    v = boundary["boundary_speed"].values
+    kinds = boundary["loss_kind"].values
+    v_lo, v_hi = float(v.min()), float(v.max())
+    loss = boundary["loss_value"].values
+    span_v, span_p = max(v_hi - v_lo, 1e-9), abs(stop - start)
+    curves = []
+
+    def covered(vi, pi):
+        for _, cs, cp in curves:  # the distance to the curve's polyline, densified tenfold
+            ok = np.isfinite(cs) & np.isfinite(cp)
+            cs, cp = cs[ok], cp[ok]
+            if cs.size < 2:
+                continue
+            t = np.linspace(0, cs.size - 1, 10 * cs.size)
+            cs, cp = np.interp(t, np.arange(cs.size), cs), np.interp(t, np.arange(cp.size), cp)
+            d2 = ((cs - vi) / span_v) ** 2 + ((cp - pi) / span_p) ** 2
+            if np.any(d2[np.isfinite(d2)] < 0.03**2):
+                return True
+        return False
+
+    for vi, k, li in zip(v, kinds, loss, strict=True):
+        if k and np.isfinite(li) and not covered(vi, li):
+            try:
+                br = continue_halfcar(parameter, start, stop, vehicle, road, numerics, speed=vi,
+                                      n=n)  # fmt: skip
+            except ValueError:
+                continue
+            seed = min((b for b in br.bifurcations if b["kind"] == k),
+                       key=lambda b: abs(b["parameter"] - li), default=None)
+            if seed is not None:
+                parts = []
+                for end in (v_lo, v_hi):
+                    if abs(end - vi) > 1e-12:
+                        try:
+                            parts.append(continue_halfcar_bifurcation(
+                                seed, vi, end, parameter, vehicle, road, numerics, n,
+                                max_points=max_points))  # fmt: skip
+                        except ValueError:
+                            pass
+                if parts:
+                    sp = np.concatenate([parts[0].q[::-1]] + [c.q[1:] for c in parts[1:]])
+                    va = np.concatenate([parts[0].p[::-1]] + [c.p[1:] for c in parts[1:]])
+                    inside = (va >= min(start, stop)) & (va <= max(start, stop))
+                    curves.append((k, np.where(inside, sp, np.nan), np.where(inside, va, np.nan)))
+    width = max((c[1].size for c in curves), default=0)
+    sp = np.full((len(curves), width), np.nan)
+    va = np.full((len(curves), width), np.nan)
+    for i, (_, s, x) in enumerate(curves):
+        sp[i, : s.size], va[i, : x.size] = s, x
+    return xr.Dataset(
+        {"curve_speed": (("curve", "curve_point"), sp, {"units": "m/s"}),
+         "curve_value": (("curve", "curve_point"), va, {"long_name": f"{parameter} on the curve"}),
+         "curve_kind": ("curve", np.array([c[0] for c in curves], dtype=object).astype(str))},
+        attrs={"curve_parameter": parameter},
+    )  # fmt: skip

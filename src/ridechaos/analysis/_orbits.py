@@ -601,25 +601,63 @@ def continue_bifurcation(family: Callable, bifurcation: dict, *, start: float, s
     taken by central differences (it needs the test function's derivatives). ``period`` is a
     number or a function ``period(p, q)``. Returns a :class:`BifurcationCurve`.
     """
+    period_of = period if callable(period) else (lambda p, q, _T=float(period): _T)
+    _check_shooting(period_of(float(bifurcation["parameter"]), start), n, steps)
+
+    def evaluate(y, p, q):
+        return rk4_map_with_tangent(family(p, q), y, 0.0, period_of(p, q), steps, n)[:2]
+
+    return follow_bifurcation(evaluate, bifurcation, start=start, stop=stop, names=names, ds=ds,
+                              ds_max=ds_max, tol=tol, max_iter=max_iter, max_points=max_points)
+
+
+def _curve_test(mu, kind):
+    """The test function a bifurcation curve keeps at zero: the detection's for a fold or a
+    period doubling; for a torus, ``|mu| - 1`` of the complex pair nearest the unit circle
+    (the product over all pairs that detection uses changes sign again where a second pair
+    crosses, and would lead the curve there)."""
+    if kind != "torus":
+        return bifurcation_test_functions(mu)[kind]
+    upper = mu[mu.imag > 1e-9 * np.maximum(1.0, np.abs(mu))]
+    if upper.size == 0:
+        return np.nan
+    r = np.abs(upper) - 1.0
+    return float(r[np.argmin(np.abs(r))])
+
+
+def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, stop: float,
+                       names=("p", "q"), ds: float = 0.02, ds_max: float = 0.1,
+                       tol: float = 1e-10, max_iter: int = 15, max_points: int = 400,
+                       p_scale: float | None = None) -> BifurcationCurve:  # fmt: skip
+    """:func:`continue_bifurcation` for any map: ``evaluate(y, p, q) -> (P(y), M)``.
+
+    The arclength is measured with ``q`` over its span and ``p`` over ``p_scale`` (default the
+    same span: right when both parameters have like units; pass ``p``'s own size otherwise, as
+    the half car does for a hump height against a speed)."""
     kind = bifurcation.get("kind")
     if kind not in ("fold", "period-doubling", "torus"):
         raise ValueError(f"kind must be fold, period-doubling or torus, got {kind!r}")
-    period_of = period if callable(period) else (lambda p, q, _T=float(period): _T)
     p0 = float(bifurcation["parameter"])
-    _check_shooting(period_of(p0, start), n, steps)
     if not abs(stop - start) > 0:
         raise ValueError("start and stop must differ")
     y0 = np.asarray(bifurcation["point"], dtype=float)
     d = y0.size
     big = float(np.max(np.abs(y0)))
-    w = np.concatenate([np.full(d, big if big > 0 else 1.0), [abs(stop - start)] * 2])
+    w = np.concatenate([np.full(d, big if big > 0 else 1.0),
+                        [abs(p_scale) if p_scale else abs(stop - start), abs(stop - start)]])
 
     def g_of(z):
         x = z * w
-        py, m, _ = rk4_map_with_tangent(family(x[d], x[d + 1]), x[:d], 0.0,
-                                        period_of(x[d], x[d + 1]), steps, n)  # fmt: skip
+        if not np.all(np.isfinite(x)):
+            return np.full(d + 1, np.nan), np.full(d, np.nan)
+        try:
+            py, m = evaluate(x[:d], x[d], x[d + 1])
+        except ValueError:  # a parameter out of its range (a hump height < 0, ...)
+            return np.full(d + 1, np.nan), np.full(d, np.nan)
+        if not np.all(np.isfinite(m)):
+            return np.full(d + 1, np.nan), np.full(d, np.nan)
         mu = sorted_multipliers(m)
-        return np.concatenate([(py - x[:d]) / w[:d], [bifurcation_test_functions(mu)[kind]]]), mu
+        return np.concatenate([(py - x[:d]) / w[:d], [_curve_test(mu, kind)]]), mu
 
     def jac(z):
         cols = []
@@ -660,13 +698,18 @@ def continue_bifurcation(family: Callable, bifurcation: dict, *, start: float, s
     direction = np.sign(stop - start)
 
     def tangent(z, prev=None):
-        _, _, vt = np.linalg.svd(jac(z))
+        jz = jac(z)
+        if not np.all(np.isfinite(jz)):  # a neighbour left the physical range
+            return None
+        _, _, vt = np.linalg.svd(jz)
         t = vt[-1]
         if prev is not None:
             return t if t @ prev >= 0 else -t
         return t if np.sign(t[d + 1]) == direction else -t
 
     t = tangent(z)
+    if t is None:
+        raise ValueError(f"the extended system has no derivative at the {kind}")
     zs, mus, res_list = [z], [mu], [res]
     reached = False
     step = ds
@@ -683,6 +726,8 @@ def continue_bifurcation(family: Callable, bifurcation: dict, *, start: float, s
         mus.append(mu)
         res_list.append(res)
         t = tangent(z, t)
+        if t is None:
+            break
         step = min(step * 1.5, ds_max)
         if (z[d + 1] * w[d + 1] - stop) * direction >= 0:
             reached = True

@@ -110,10 +110,13 @@ def _values(text: str) -> np.ndarray:
 @click.option("--boundary-step", type=float, default=None,
               help="also continue the period-1 orbit in the parameter every this many km/h and "
                    "draw where it loses stability (and where a tyre first leaves the road)")
+@click.option("--boundary-curves", is_flag=True,
+              help="with --boundary-step: also trace the boundary as curves by two-parameter "
+                   "continuation (through any turn in speed)")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 @with_model
 def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v_to, step, out,
-                      boundary_step, quiet):  # fmt: skip
+                      boundary_step, boundary_curves, quiet):  # fmt: skip
     """Chaos map: the largest Lyapunov exponent and the motion class over speed x a parameter."""
     from ridechaos.analysis import chaos_map
     from ridechaos.io import save_dataset
@@ -121,6 +124,9 @@ def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v
 
     values = _values(values_text)
     speeds = kmh_grid(v_from, v_to, step)
+    if boundary_curves and boundary_step is None:
+        raise click.UsageError("--boundary-curves needs --boundary-step (the curves start from "
+                               "the per-speed boundary)")  # fmt: skip
     check_writable(out)
     from ridechaos.integrate import check_sweep_work
 
@@ -140,6 +146,14 @@ def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v
                                  float(values.max()), vehicle, road, numerics, progress=bar)  # fmt: skip
         bar.close()
         ds = ds.merge(bnd.assign_coords(boundary_speed_kmh=("boundary_speed", b_speeds)))
+        if boundary_curves:
+            from ridechaos.analysis import boundary_curves as trace
+
+            bar = Progress("boundary curves (two-parameter continuation)", 1, not quiet)
+            ds = ds.merge(trace(bnd, float(values.min()), float(values.max()), vehicle, road,
+                                numerics))  # fmt: skip
+            bar(1, 1)
+            bar.close()
     bar.close()
     folder = Path(out)
     paths = [save_dataset(ds, folder / "map.nc")]

@@ -50,6 +50,12 @@ def plot_chaos_map(ds, title: str | None = None):
                 if sel.any():
                     a.plot(bs[sel], ds["loss_value"].values[sel] * scale, marker, color=color,
                            ms=3.5, label=k)  # fmt: skip
+        if "curve_value" in ds:  # the same boundary traced by two-parameter continuation
+            for a in ax:
+                for i in range(ds.sizes["curve"]):
+                    a.plot(ds["curve_speed"].values[i] * 3.6, ds["curve_value"].values[i] * scale,
+                           "--", color="tab:red", lw=1.3,
+                           label="boundary curve (two-parameter continuation)" if i == 0 else None)
         ax[0].legend(loc="upper left", fontsize=7)
     for a in ax:
         a.set_xlabel("speed [km/h]")
