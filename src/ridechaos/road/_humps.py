@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+_TABLES: dict = {}  # (road, steps per period, wheelbase) -> strobe table
+
 
 @dataclass(frozen=True)
 class HumpField:
@@ -125,6 +127,16 @@ class HumpField:
             (the same at the rear), ``foff, roff`` (hump index under each axle in period 0; in
             period ``n`` it is ``n + off``); and ``ds = L_p / N``.
         """
+        # a sequential sweep asks for the same table at every speed (9 ms each): keep them
+        tab = _TABLES.get((self, int(steps_per_period), float(wheelbase)))
+        if tab is None:
+            tab = self._strobe_table(int(steps_per_period), float(wheelbase))
+            if len(_TABLES) > 64:
+                _TABLES.clear()
+            _TABLES[(self, int(steps_per_period), float(wheelbase))] = tab
+        return {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in tab.items()}
+
+    def _strobe_table(self, steps_per_period: int, wheelbase: float) -> dict:
         from ridechaos.road._pieces import road_piece
 
         lp = self.period
