@@ -81,7 +81,7 @@ def main() -> None:
         env["XDG_CACHE_HOME"] = str(Path(tmp) / "cache2")
         lines, total = line_times([rc, "reproduce", "--quick", "--out", str(Path(tmp) / "r")],
                                   env, tmp)  # fmt: skip
-        for (t, line), label in zip(lines, ("first output", "first result")):
+        for (t, line), label in zip(lines, ("first output", "first result"), strict=False):
             print(f"reproduce, {label:14s}: {t:7.1f} s  ({line!r})")
         print(f"reproduce --quick, all   : {total:7.1f} s  (compiling every kernel it uses)")
 

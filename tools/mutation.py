@@ -196,13 +196,17 @@ MUTANTS = [
     Mutant("M48", "analysis", "analysis/_orbits.py", "    e = np.real(vecs[:, k])",
            "    e = np.real(vecs[:, 1 - k])",
            "branch switching along the other multiplier's eigenvector"),
-    Mutant("M49", "analysis", "analysis/_orbits.py",
-           "        return rk4_map_with_tangent(family(p, q), y, 0.0, period_of(p, q), steps, n)[:2]",
-           "        return rk4_map_with_tangent(family(p, q), y, 0.0, period_of(p, start), steps, n)[:2]",
+    Mutant("M49", "analysis", "analysis/_curves.py",
+           "        return rk4_map_with_tangent(family(p, q), y, 0.0, period_of(p, q), steps, "
+           "n)[:2]",
+           "        return rk4_map_with_tangent(family(p, q), y, 0.0, period_of(p, start), steps, "
+           "n)[:2]",
            "two-parameter continuation: the forcing period frozen at the start"),
     Mutant("M50", "analysis", "analysis/_halfcar_orbits.py",
-           "        if parameter == \"hump-height\":\n            hm = base.with_hump_height(p)\n        else:\n            hm = HalfCarMap(",
-           "        if parameter == \"hump-height\":\n            hm = base\n        else:\n            hm = HalfCarMap(",
+           "        if parameter == \"hump-height\":\n            hm = base.with_hump_height(p)\n"
+           "        else:\n            hm = HalfCarMap(",
+           "        if parameter == \"hump-height\":\n            hm = base\n"
+           "        else:\n            hm = HalfCarMap(",
            "half-car bifurcation curve: the hump height not passed to the map"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),

@@ -185,7 +185,7 @@ def quasi_static_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = H
         hmap = HalfCarMap(vehicle, road, numerics)
         first = halfcar_orbits(v[:1], vehicle, road, numerics)  # from a short run from rest
         guess = first["point"].values[0]
-        for i, vi in enumerate(v):
+        for i in range(v.size):
             if not np.all(np.isfinite(guess)):
                 break
             y, conv, _ = _newton_batch(hmap, guess[None], v[i : i + 1], 1e-12, 25)

@@ -319,7 +319,7 @@ def continue_halfcar_bifurcation(bifurcation: dict, start: float, stop: float,
     ``start`` (m/s), in (``parameter``, speed) up to the speed ``stop``: the stability boundary
     as one curve, through any turn in speed (see :func:`ridechaos.analysis.continue_bifurcation`).
     Returns a :class:`BifurcationCurve` with ``p`` the parameter and ``q`` the speed (m/s)."""
-    from ridechaos.analysis._orbits import follow_bifurcation
+    from ridechaos.analysis._curves import follow_bifurcation
 
     if parameter not in CONTINUATION_PARAMETERS or parameter == "speed":
         raise ValueError("parameter must be a road or vehicle parameter of "

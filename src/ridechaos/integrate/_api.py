@@ -8,6 +8,7 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,6 +21,9 @@ from ridechaos.model._layout import POW_FAST
 from ridechaos.road import HumpField
 from ridechaos.speed import ConstantSpeed, SpeedProfile
 from ridechaos.units import ms_to_kmh
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 @contextlib.contextmanager

@@ -4,9 +4,10 @@ Trajectories are processed in blocks of ``W`` lanes; the loop over the lanes of 
 innermost loop and every lane's RK4 step is computed in registers, so the compiler vectorises
 across trajectories. A block's states are stored variable first, ``y[q, lane]``, like its
 parameters ``pb[slot, lane]``, so the vector loads and stores are contiguous (lane first cost
-1.5x: 21.8 against 14.8 ns per step). The lane loop is inlined by LLVM (``forceinline``), not by
-Numba's own inliner, which took a minute of the first-run compile. Blocks run in parallel over the cores. Memory holds only the recorded
-samples: it grows with trajectories x recorded periods, never with steps.
+1.5x: 21.8 against 14.8 ns per step). The lane loop is inlined by LLVM (``forceinline``), not
+by Numba's own inliner, which took a minute of the first-run compile. Blocks run in parallel
+over the cores. Memory holds only the recorded samples: it grows with trajectories x recorded
+periods, never with steps.
 """
 
 import math

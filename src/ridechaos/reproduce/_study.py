@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from ridechaos.analysis import constant_sweep, merge_classes, pass_sweep, regions
-from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
 from ridechaos.analysis._bifurcation import quasi_static_sweep
+from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
 from ridechaos.integrate import Numerics, simulate_history
 from ridechaos.io import save_dataset
 from ridechaos.io._files import atomic_path, write_text
