@@ -152,6 +152,62 @@ def test_halfcar_orbits_batched_equal_one_at_a_time_and_match_the_sweep():
     assert np.all(ds["liouville_residual"].values < 1e-6)
 
 
+def _halfcar_mu(speed_kmh, steps, vehicle=rc.Vehicle(), road=rc.HumpField(), split=True):
+    ds = an.halfcar_orbits([rc.kmh_to_ms(speed_kmh)], vehicle, road,
+                           rc.Numerics(steps_per_period=steps), split=split)  # fmt: skip
+    assert bool(ds["converged"].values[0])
+    return ds, np.sort_complex(ds["multipliers_re"].values[0] + 1j * ds["multipliers_im"].values[0])
+
+
+def _order(steps, errors):
+    return -np.polyfit(np.log(steps), np.log(errors), 1)[0]
+
+
+def test_halfcar_multipliers_converge_at_fourth_order_with_steps_cut_at_the_damper_kinks():
+    """At 30 km/h on the paper's humps each damper changes direction twice a period (the
+    asymmetric damper's kink). With the steps cut at the located instants the multipliers and
+    the Liouville residual fall 16x per halving of the step; the constant-speed kernel's map,
+    whose steps straddle the kinks, gives multipliers that do not converge in this range."""
+    _, ref = _halfcar_mu(30.0, 4096)
+    steps = np.array([128, 256, 512, 1024])
+    runs = [_halfcar_mu(30.0, int(n)) for n in steps]
+    assert all(ds["events"].values[0].tolist() == [0, 0, 2, 2] for ds, _ in runs)
+    errors = [np.max(np.abs(mu - ref)) for _, mu in runs]
+    assert _order(steps, errors) > 3.8, errors
+    liouville = [float(ds["liouville_residual"].values[0]) for ds, _ in runs]
+    assert _order(steps, liouville) > 3.8 and liouville[2] < 1e-8, liouville
+    _, plain = _halfcar_mu(30.0, 1024, split=False)
+    assert np.max(np.abs(plain - ref)) > 1e4 * errors[-1]
+
+
+def test_a_damped_tyre_touching_down_is_crossed_by_its_saltation_matrix():
+    """Unilateral tyres with a linear law and 300 N s/m of damping, at 29.5 km/h on 50 mm
+    humps: each wheel leaves the road once a period, and where it lands the tyre force jumps
+    from 0 to ``-c e'``. Through the saltation matrix the tangent is the derivative of the map
+    (central differences agree) and the multipliers converge at 4th order."""
+    from ridechaos.analysis._halfcar_orbits import HalfCarMap
+
+    veh = rc.Vehicle(n_f1=1.0, n_r1=1.0, k_f1=95800.0, k_r1=95800.0, c_f1=300.0, c_r1=300.0)
+    road = rc.HumpField(h=0.05)
+    _, ref = _halfcar_mu(29.5, 4096, veh, road)
+    steps = np.array([128, 256, 512, 1024])
+    runs = [_halfcar_mu(29.5, int(n), veh, road) for n in steps]
+    for ds, _ in runs:
+        assert ds["events"].values[0].tolist()[:2] == [1, 1] and int(ds["saltations"][0]) == 2
+    errors = [np.max(np.abs(mu - ref)) for _, mu in runs]
+    assert _order(steps, errors) > 3.8, errors
+    hmap = HalfCarMap(veh, road, rc.Numerics(steps_per_period=256))
+    y, v = runs[1][0]["point"].values[0], rc.kmh_to_ms(29.5)
+    m = hmap.evaluate_batch(y, [v])[1][0]
+    fd = np.empty((8, 8))
+    for j in range(8):
+        d = 1e-6 * max(1e-2, abs(y[j]))
+        e = np.zeros(8)
+        e[j] = d
+        fd[:, j] = (hmap.evaluate_batch(y + e, [v])[0][0] - hmap.evaluate_batch(y - e, [v])[0][0]) / (2 * d)
+    assert np.max(np.abs(fd - m)) < 1e-6 * np.max(np.abs(m))
+
+
 def test_floquet_and_lyapunov_exponents_agree_on_the_half_car():
     speeds = rc.kmh_to_ms(np.array([40.0, 70.0]))
     orb = an.halfcar_orbits(speeds)
@@ -168,7 +224,7 @@ def test_halfcar_branch_has_no_bifurcation_on_the_papers_humps():
 
 
 def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_hop():
-    """At 29.5 km/h the period-1 orbit is stable up to 43.6 mm humps; there a complex pair of
+    """At 29.5 km/h the period-1 orbit is stable up to 43.7 mm humps; there a complex pair of
     multipliers leaves the unit circle (Neimark-Sacker): the way into the quasi-periodic /
     chaotic tongue of docs/comfort.md. The tyres start to leave the road before that (grazing)."""
     br = an.continue_halfcar("hump-height", 0.01, 0.08, speed=rc.kmh_to_ms(29.5))
@@ -177,7 +233,13 @@ def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_
     torus = next(b for b in br.bifurcations if b["kind"] == "torus")
     assert 0.04 < torus["parameter"] < 0.047
     first_grazing = next(b for b in br.bifurcations if b["kind"] == "grazing")
-    assert first_grazing["parameter"] < torus["parameter"]
+    assert first_grazing["parameter"] < torus["parameter"] and first_grazing["located"]
+    # located: just below it the orbit keeps both tyres on the road, just above the rear leaves
+    h = first_grazing["parameter"]
+    sides = [an.halfcar_orbits([rc.kmh_to_ms(29.5)], road=rc.HumpField(h=h * f))["events"].values[0]
+             for f in (1 - 1e-7, 1 + 1e-7)]  # fmt: skip
+    assert sides[0].tolist() == list(first_grazing["events_before"]) == [0, 0, 2, 2]
+    assert sides[1].tolist() == list(first_grazing["events_after"]) == [0, 1, 2, 2]
     mu = np.array(torus["multipliers"])
     assert abs(abs(complex(*mu[0])) - 1) < 1e-6 and abs(mu[0][1]) > 1e-3
 
@@ -358,7 +420,7 @@ def test_two_parameter_continuation_of_a_period_doubling_of_the_forced_duffing_o
 
 
 def test_half_car_torus_followed_in_speed_and_hump_height_meets_the_per_speed_boundary():
-    """The torus of the half car at 29.5 km/h / 43.6 mm followed in (hump height, speed) down
+    """The torus of the half car at 29.5 km/h / 43.7 mm followed in (hump height, speed) down
     to 28 km/h: along the curve the critical pair stays on the unit circle, and at a speed on
     it the one-parameter continuation in hump height (the map's boundary) loses stability at
     the same height."""

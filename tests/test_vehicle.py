@@ -107,8 +107,11 @@ def test_vehicle_rejects_bad_stops_and_round_trips_through_json():
 
 
 def test_orbit_tools_take_the_passenger_car():
-    """Newton on the stroboscopic map with the passenger car: the orbit is where a 60 s run from
-    rest ends up, and stable."""
+    """Newton on the stroboscopic map with the passenger car (linear damped tyres that leave
+    the road on 50 mm humps): the orbit of the constant-speed kernel's map is where a 60 s run
+    from rest ends up, and stable. That kernel's steps straddle the touchdowns, where the tyre
+    force jumps, so its map is only first-order accurate there; the orbit tools' own map (steps
+    cut at the switches, the saltation at touchdown) is 1e-8 from 4096 steps at 256."""
     from ridechaos.analysis import halfcar_orbit
 
     car = vehicle_preset("passenger-car")
@@ -116,9 +119,15 @@ def test_orbit_tools_take_the_passenger_car():
     v = rc.kmh_to_ms(40.0)
     orb = halfcar_orbit(v, car, road)
     assert orb.converged and max(abs(m) for m in orb.multipliers) < 1
+    assert orb.events["lift_off_front"] == orb.events["lift_off_rear"] == 1
+    plain = halfcar_orbit(v, car, road, split=False)
     sec = rc.strobe_sweep([v], car, road, rc.Numerics(periods=2))["section"].values[0, -1]
     scale = np.max(np.abs(orb.point))
-    assert np.max(np.abs(sec - orb.point)) / scale < 1e-4
+    assert np.max(np.abs(sec - plain.point)) / scale < 1e-12
+    fine = halfcar_orbit(v, car, road, rc.Numerics(steps_per_period=4096))
+    coarse_error = np.max(np.abs(plain.point - fine.point)) / scale
+    assert 1e-5 < coarse_error < 1e-3
+    assert np.max(np.abs(orb.point - fine.point)) / scale < 1e-7
 
 
 def test_vehicle_flag_and_config_preset(tmp_path):

@@ -182,7 +182,9 @@ def quasi_static_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = H
     points = np.full((v.size, 8), np.nan)
     n_ok = 0
     if road.n_humps is None:  # orbits live on endless fields only
-        hmap = HalfCarMap(vehicle, road, numerics)
+        # the sweep kernel's own map (steps not cut at switches), so the orbit is exactly
+        # what the simulation that follows integrates
+        hmap = HalfCarMap(vehicle, road, numerics, split=False)
         first = halfcar_orbits(v[:1], vehicle, road, numerics)  # from a short run from rest
         guess = first["point"].values[0]
         for i in range(v.size):

@@ -43,13 +43,18 @@ class HalfCarMap:
     """The period-``n`` stroboscopic map of the half car on an endless hump field."""
 
     def __init__(self, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
-                 numerics: Numerics = Numerics(), n: int = 1, active=None):  # fmt: skip
+                 numerics: Numerics = Numerics(), n: int = 1, active=None,
+                 split: bool = True):  # fmt: skip
         if road.n_humps is not None:
             raise ValueError("periodic orbits need an endless hump field (no --humps)")
         if not (isinstance(n, int | np.integer) and n >= 1):
             raise ValueError(f"n must be a whole number >= 1, got {n!r}")
         self.vehicle, self.road, self.numerics, self.n, self.active = (vehicle, road, numerics,
                                                                        int(n), active)  # fmt: skip
+        # steps cut at the switching instants (the orbit's own map, RK4's order kept); False:
+        # the map of the constant-speed kernel, step for step (what a simulation integrates)
+        self.split = bool(split)
+        self.last_saltations = None
         self.tab = road.strobe_table(numerics.steps_per_period, vehicle.wheelbase)
         # first period index from which both axles are on the (periodic) field
         self.n_base = int(max(0, -np.min(self.tab["foff"]), -np.min(self.tab["roff"])))
@@ -59,7 +64,7 @@ class HalfCarMap:
         and sub-steps do not move), so no table is rebuilt."""
         if self.road.h == 0:
             return HalfCarMap(self.vehicle, self.road.replace(h=h), self.numerics, self.n,
-                              self.active)  # fmt: skip
+                              self.active, self.split)  # fmt: skip
         out = object.__new__(HalfCarMap)
         out.__dict__.update(self.__dict__)
         out.road = self.road.replace(h=h)
@@ -86,11 +91,13 @@ class HalfCarMap:
         out_m = np.empty((m, 8, 8))
         out_tr = np.empty(m)
         out_ev = np.empty((m, 4), dtype=np.int64)
+        out_salt = np.empty(m, dtype=np.int64)
         status = np.empty(m, dtype=np.int8)
         with threads_for(m):  # waking the thread pool for one orbit costs 20x the orbit
             orbit_kernel(y, v, p, fast, act, t["frac"], t["zf"], t["sf"], t["zr"], t["sr"],
-                         t["foff"], t["roff"], t["ds"], self.n_base, self.n, out_y, out_m,
-                         out_tr, out_ev, status)  # fmt: skip
+                         t["foff"], t["roff"], t["ds"], self.n_base, self.n, self.split, out_y,
+                         out_m, out_tr, out_ev, out_salt, status)  # fmt: skip
+        self.last_saltations = out_salt
         return out_y, out_m, out_tr, out_ev, status
 
     def period(self, speed: float) -> float:
@@ -131,23 +138,28 @@ def _newton_batch(hmap: HalfCarMap, y0, speeds, tol, max_iter):
 
 def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
                    numerics: Numerics = Numerics(), n: int = 1, y0=None, tol: float = 1e-12,
-                   max_iter: int = 25, active=None) -> xr.Dataset:  # fmt: skip
+                   max_iter: int = 25, active=None, split: bool = True) -> xr.Dataset:  # fmt: skip
     """Period-``n`` orbits at constant ``speeds`` (m/s), all speeds in lockstep.
 
     The start of Newton at each speed is ``y0`` (default: a short run from rest, the section
     after ``min(transient, 10 s)``). A converged orbit with every ``|mu| < 1`` is certified
     ``stable``; Newton's residual, the iteration count and the Liouville residual
-    ``|ln|det M| - int tr J dt|`` are kept as its evidence.
+    ``|ln|det M| - int tr J dt|`` are kept as its evidence. With ``split`` (default) the steps
+    are cut at the located switching instants (damper kinks, lift-offs, touchdowns, stops) and
+    the tangent crosses a damped tyre's touchdown through its saltation matrix, so the
+    multipliers keep RK4's 4th order; ``split=False`` gives the orbit of the constant-speed
+    kernel's map (what a simulation from the orbit integrates).
 
     Returns an ``xarray.Dataset`` with ``point`` (speed, variable), ``multipliers_re`` and
     ``multipliers_im`` (speed, mu), ``max_modulus``, ``floquet_exponent`` (largest, 1/s),
-    ``stable``, ``converged``, ``residual``, ``iterations``, ``liouville_residual`` and
-    ``events`` (speed, event) over the n periods.
+    ``stable``, ``converged``, ``residual``, ``iterations``, ``liouville_residual``,
+    ``events`` (speed, event) over the n periods and ``saltations`` (touchdowns whose force
+    jump the tangent crossed).
     """
     from ridechaos.integrate import strobe_sweep
 
     v = np.atleast_1d(np.asarray(speeds, dtype=float))
-    hmap = HalfCarMap(vehicle, road, numerics, n, active)
+    hmap = HalfCarMap(vehicle, road, numerics, n, active, split)
     if y0 is None:
         warm = numerics.replace(transient=min(numerics.transient, 10.0), periods=1)
         guess = strobe_sweep(v, vehicle, road, warm, active=active)["section"].values[:, 0]
@@ -157,6 +169,7 @@ def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
     y, conv, iters = _newton_batch(hmap, guess, v, tol, max_iter)
     safe = np.where(np.isfinite(y), y, 0.0)
     py, mm, tr, ev, st = hmap.evaluate_batch(safe, v)
+    salt = hmap.last_saltations.copy()
     res = np.max(np.abs(py - safe), axis=1)
     conv &= (st == 0) & (res < 1e3 * tol * (1 + np.max(np.abs(safe), axis=1)))
     mus = np.array([sorted_multipliers(m) if np.all(np.isfinite(m)) else np.full(8, np.nan)
@@ -184,6 +197,8 @@ def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
             "iterations": ("speed", iters),
             "liouville_residual": ("speed", liou),
             "events": (("speed", "event"), ev),
+            "saltations": ("speed", salt, {"long_name": "saltation matrices applied (touchdowns "
+                                                        "with a force jump)"}),
         },
         coords={"speed": ("speed", v, {"units": "m/s"}),
                 "speed_kmh": ("speed", ms_to_kmh(v), {"units": "km/h"}),

@@ -427,7 +427,8 @@ def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, e
     br = Branch(parameter=xs[:, d] * wp, points=xs[:, :d] * wy, multipliers=mus,
                 stable=np.max(np.abs(mus), axis=1) < 1.0, residual=np.array(res_list),
                 events=evs, name=name, reached=reached)  # fmt: skip
-    found = _detect(ev, br, xs, tol, max_iter, pscale, locate_tol)
+    events_scaled = (lambda x: events_of(x[:d] * wy, x[d] * wp)) if events_of else None
+    found = _detect(ev, br, xs, tol, max_iter, pscale, locate_tol, events_scaled)
     for b in found:  # back to the caller's units
         b["parameter"] *= wp
         b["point"] = [float(v) for v in np.asarray(b["point"]) * wy]
@@ -475,7 +476,34 @@ def _locate(evaluate, kind, xa, xb, fa, fb, tol, max_iter, pscale, locate_tol):
     return best
 
 
-def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol):
+def _locate_grazing(evaluate, events_of, xa, xb, ev_a, tol, max_iter, pscale, locate_tol):
+    """Where the event signature changes between branch points ``xa`` (signature ``ev_a``)
+    and ``xb``: bisection on the chord, each trial put back on the branch as in
+    :func:`_locate`. Returns ``(parameter, point before, point after, events before, events
+    after)`` of the last bracket, or None when a trial leaves the branch."""
+    d = xa.size - 1
+    chord = xb - xa
+    t = chord / np.linalg.norm(chord)
+    lo_x, hi_x, ev_lo, ev_hi = xa, xb, ev_a, events_of(xb)
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        if abs(hi_x[d] - lo_x[d]) <= locate_tol * pscale:
+            break
+        s = 0.5 * (lo + hi)
+        x0 = xa + s * chord
+        got = _correct(evaluate, x0, t, x0, 0.0, tol, max_iter, pscale)
+        if got is None:
+            return None
+        x = got[0]
+        ev = events_of(x)
+        if ev == ev_a:
+            lo, lo_x, ev_lo = s, x, ev
+        else:
+            hi, hi_x, ev_hi = s, x, ev
+    return 0.5 * (lo_x[d] + hi_x[d]), lo_x[:d], hi_x[:d], ev_lo, ev_hi
+
+
+def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol, events_of=None):
     out = []
     tf = [bifurcation_test_functions(mu) for mu in br.multipliers]
     for i in range(len(xs) - 1):
@@ -494,11 +522,19 @@ def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol):
                         "multipliers": [[float(z.real), float(z.imag)] for z in mu],
                         "between_points": [i, i + 1]})  # fmt: skip
         if br.events and br.events[i] != br.events[i + 1]:
-            out.append({"kind": "grazing", "parameter": float(0.5 * (xs[i, -1] + xs[i + 1, -1])),
-                        "point": [float(v) for v in xs[i + 1, :-1]],
-                        "multipliers": [[float(z.real), float(z.imag)] for z in br.multipliers[i + 1]],
-                        "between_points": [i, i + 1],
-                        "events_before": br.events[i], "events_after": br.events[i + 1]})  # fmt: skip
+            # located by bisection where the evaluator gives events; else the interval's middle
+            got = (_locate_grazing(evaluate, events_of, xs[i], xs[i + 1], br.events[i], tol,
+                                   max_iter, pscale, locate_tol) if events_of else None)  # fmt: skip
+            p, y, before, after = (float(0.5 * (xs[i, -1] + xs[i + 1, -1])), xs[i + 1, :-1],
+                                   br.events[i], br.events[i + 1])  # fmt: skip
+            if got is not None:
+                p, _, y, before, after = got
+            mu = br.multipliers[i + 1] if got is None else sorted_multipliers(
+                evaluate(y, p)[1])  # fmt: skip
+            out.append({"kind": "grazing", "parameter": float(p), "point": [float(v) for v in y],
+                        "multipliers": [[float(z.real), float(z.imag)] for z in mu],
+                        "between_points": [i, i + 1], "located": got is not None,
+                        "events_before": before, "events_after": after})  # fmt: skip
     return sorted(out, key=lambda b: (b["between_points"][0], b["parameter"]))
 
 

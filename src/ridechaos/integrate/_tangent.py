@@ -3,8 +3,11 @@
 For periodic orbits (:mod:`ridechaos.orbits`): each trajectory runs ``n`` excitation periods at
 constant speed over the same road table as the constant-speed kernel, and carries its 8 x 8
 tangent matrix through the same RK4 stages (the variational equations of the discrete map), from
-the analytic Jacobian of the accelerations. It also integrates ``tr J`` (for the Liouville
-check) and counts the events of a period: damper direction switches and tyre lift-offs.
+the analytic Jacobian of the accelerations. Steps are cut where a switching function changes
+sign (damper direction, tyre contact, stop engagement), so every sub-step integrates a smooth
+field, and a damped tyre's touchdown is crossed through its saltation matrix. It also integrates
+``tr J`` (for the Liouville check) and counts the events of a period: damper direction switches
+and tyre lift-offs.
 """
 
 import math
@@ -13,7 +16,13 @@ import numpy as np
 
 from ridechaos._numba import nb
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import forces, out_of_range, small_sin_cos, stop_stiffness
+from ridechaos.model._equations import (
+    accelerations,
+    forces,
+    out_of_range,
+    small_sin_cos,
+    stop_stiffness,
+)
 
 
 @nb.njit(forceinline=True, cache=True)
@@ -143,16 +152,200 @@ def _stage(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out):
     return on_f, on_r, dd_f, dd_r, jr[0, 1] + jr[1, 3] + jr[2, 5] + jr[3, 7]
 
 
+@nb.njit(cache=True)
+def _stage_side(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out, eps, yn):
+    """A stage on a switching surface, seen from one side: evaluated ``eps`` (s; > 0 after
+    the switch, < 0 before it) along the flow, so the field and its Jacobian are the ones of
+    the side the sub-step integrates (rounding may have put the located state on either)."""
+    _stage(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out)
+    for q in range(8):
+        yn[q] = y[q] + eps * k_out[q]
+    return _stage(p, i, fast, act, yn, zf + eps * zfd, zfd, zr + eps * zrd, zrd, tm, jr, k_out,
+                  dk_out)  # fmt: skip
+
+
+@nb.njit(cache=True)
+def _substep(p, i, fast, act, y, tm, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
+             side_start, side_end, yo, to, w, d1, d2, d3, d4):  # fmt: skip
+    """The RK4 sub-step from fraction ``a`` to ``b`` of a step of length ``h`` (road piece from
+    ``zf1, zr1`` with slopes ``slope_f, slope_r`` over the step's length ``dsk``), with its
+    derivative: ``yo``, ``to`` (aliasing neither ``y`` nor ``tm``) get the new state and
+    tangent. ``side_start`` / ``side_end``: the sub-step starts / ends on a switch (one-sided
+    stages). ``w`` (9, 8)
+    rows: jr (4), k1..k4 and a scratch vector. Returns ``(int tr J, on_f, on_r, dd_f,
+    dd_r)`` of the first stage. With ``a = 0, b = 1`` and no sides this is exactly the step of
+    the constant-speed kernel."""
+    jr = w[0:4]
+    k1, k2, k3, k4, ys, yn = w[4], w[5], w[6], w[7], yo, w[8]
+    hs = (b - a) * h
+    hh = 0.5 * hs
+    zfa = zf1 + slope_f * (a * dsk)
+    zra = zr1 + slope_r * (a * dsk)
+    zfm = zf1 + slope_f * ((0.5 * (a + b)) * dsk)
+    zrm = zr1 + slope_r * ((0.5 * (a + b)) * dsk)
+    zfb = zf1 + slope_f * (b * dsk)
+    zrb = zr1 + slope_r * (b * dsk)
+    eps = 1e-9 * hs
+    if side_start:
+        on_f, on_r, ddf, ddr, t1 = _stage_side(p, i, fast, act, y, zfa, zfd, zra, zrd, tm, jr,
+                                               k1, d1, eps, yn)  # fmt: skip
+    else:
+        on_f, on_r, ddf, ddr, t1 = _stage(p, i, fast, act, y, zfa, zfd, zra, zrd, tm, jr, k1, d1)
+    for q in range(8):
+        ys[q] = y[q] + hh * k1[q]
+        for c in range(8):
+            to[q, c] = tm[q, c] + hh * d1[q, c]
+    t2 = _stage(p, i, fast, act, ys, zfm, zfd, zrm, zrd, to, jr, k2, d2)[4]
+    for q in range(8):
+        ys[q] = y[q] + hh * k2[q]
+        for c in range(8):
+            to[q, c] = tm[q, c] + hh * d2[q, c]
+    t3 = _stage(p, i, fast, act, ys, zfm, zfd, zrm, zrd, to, jr, k3, d3)[4]
+    for q in range(8):
+        ys[q] = y[q] + hs * k3[q]
+        for c in range(8):
+            to[q, c] = tm[q, c] + hs * d3[q, c]
+    if side_end:
+        t4 = _stage_side(p, i, fast, act, ys, zfb, zfd, zrb, zrd, to, jr, k4, d4, -eps, yn)[4]
+    else:
+        t4 = _stage(p, i, fast, act, ys, zfb, zfd, zrb, zrd, to, jr, k4, d4)[4]
+    h6 = hs / 6.0
+    for q in range(8):
+        yo[q] = y[q] + h6 * (k1[q] + 2.0 * (k2[q] + k3[q]) + k4[q])
+        for c in range(8):
+            to[q, c] = tm[q, c] + h6 * (d1[q, c] + 2.0 * (d2[q, c] + d3[q, c]) + d4[q, c])
+    return h6 * (t1 + 2.0 * (t2 + t3) + t4), on_f, on_r, ddf, ddr
+
+
+N_SWITCH = 10  # damper rates (2), tyre compressions and raw tyre forces (4), stop overlaps (4)
+
+
+@nb.njit(cache=True)
+def switch_values(p, i, fast, act, y, zf, zfd, zr, zrd, g):
+    """The switching functions of the half car at state ``y``: where one changes sign the
+    field's derivative jumps (the damper's kink, a stop's engagement, a tyre's lift-off) or the
+    field itself does (a damped tyre touching down). ``g`` (10,): rates ``D'_f, D'_r`` (only
+    for asymmetric dampers), unilateral tyres' compressions and unclipped forces (front,
+    front, rear, rear), the stops' overlaps (jounce, rebound; front, rear; with stops on).
+    A function that cannot switch is a constant 1 (or -1)."""
+    l_f = p[L.L_F, i]
+    l_r = p[L.L_R, i]
+    sth, cth = small_sin_cos(y[2])
+    d_f = y[0] - l_f * sth - y[4]
+    d_r = y[0] + l_r * sth - y[6]
+    g[0] = y[1] - l_f * cth * y[3] - y[5] if p[L.C_F2U, i] != p[L.C_F2D, i] else 1.0
+    g[1] = y[1] + l_r * cth * y[3] - y[7] if p[L.C_R2U, i] != p[L.C_R2D, i] else 1.0
+    if p[L.UNILATERAL, i] > 0.0:
+        tc_f = p[L.T_F, i] - (y[4] - zf)
+        tc_r = p[L.T_R, i] - (y[6] - zr)
+        g[2] = tc_f
+        g[3] = p[L.K_F1, i] * _spow_plain(tc_f, p[L.N_F1, i], fast, 1) - p[L.C_F1, i] * (y[5] - zfd)
+        g[4] = tc_r
+        g[5] = p[L.K_R1, i] * _spow_plain(tc_r, p[L.N_R1, i], fast, 1) - p[L.C_R1, i] * (y[7] - zrd)
+    else:
+        g[2] = g[3] = g[4] = g[5] = 1.0
+    if act:
+        g[6] = -d_f - p[L.STOP_JOUNCE, i]
+        g[7] = d_f - p[L.STOP_REBOUND, i]
+        g[8] = -d_r - p[L.STOP_JOUNCE, i]
+        g[9] = d_r - p[L.STOP_REBOUND, i]
+    else:
+        g[6] = g[7] = g[8] = g[9] = -1.0
+
+
+@nb.njit(cache=True)
+def _rhs(p, i, fast, act, y, zf, zfd, zr, zrd, out):
+    a = accelerations(p, i, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], zf, zfd,
+                      zr, zrd)  # fmt: skip
+    out[0], out[1], out[2], out[3] = y[1], a[0], y[3], a[1]
+    out[4], out[5], out[6], out[7] = y[5], a[2], y[7], a[3]
+
+
+@nb.njit(cache=True)
+def _state_substep(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
+                   side_start, out, k):  # fmt: skip
+    """The state alone through the sub-step ``a -> b`` (as :func:`_substep`, no tangent)."""
+    hs = (b - a) * h
+    hh = 0.5 * hs
+    zfa = zf1 + slope_f * (a * dsk)
+    zra = zr1 + slope_r * (a * dsk)
+    zfm = zf1 + slope_f * ((0.5 * (a + b)) * dsk)
+    zrm = zr1 + slope_r * ((0.5 * (a + b)) * dsk)
+    zfb = zf1 + slope_f * (b * dsk)
+    zrb = zr1 + slope_r * (b * dsk)
+    k1, k2, k3, k4, ys = k[0], k[1], k[2], k[3], k[4]
+    _rhs(p, i, fast, act, y, zfa, zfd, zra, zrd, k1)
+    if side_start:
+        eps = 1e-9 * hs
+        for q in range(8):
+            ys[q] = y[q] + eps * k1[q]
+        _rhs(p, i, fast, act, ys, zfa + eps * zfd, zfd, zra + eps * zrd, zrd, k1)
+    for q in range(8):
+        ys[q] = y[q] + hh * k1[q]
+    _rhs(p, i, fast, act, ys, zfm, zfd, zrm, zrd, k2)
+    for q in range(8):
+        ys[q] = y[q] + hh * k2[q]
+    _rhs(p, i, fast, act, ys, zfm, zfd, zrm, zrd, k3)
+    for q in range(8):
+        ys[q] = y[q] + hs * k3[q]
+    _rhs(p, i, fast, act, ys, zfb, zfd, zrb, zrd, k4)
+    h6 = hs / 6.0
+    for q in range(8):
+        out[q] = y[q] + h6 * (k1[q] + 2.0 * (k2[q] + k3[q]) + k4[q])
+
+
+@nb.njit(cache=True)
+def _crossing(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
+              side_start, kk, f_lo, f_hi, g, yt, k):  # fmt: skip
+    """The fraction in ``(a, b)`` of the step at which switching function ``kk`` crosses
+    zero, by the Illinois method on state sub-steps ``a -> c`` (to 1e-14 of the step)."""
+    lo, hi, side = a, b, 0
+    c = 0.5 * (a + b)
+    for _ in range(100):
+        c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not lo < c < hi:
+            c = 0.5 * (lo + hi)
+        _state_substep(p, i, fast, act, y, a, c, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
+                       side_start, yt, k)  # fmt: skip
+        switch_values(p, i, fast, act, yt, zf1 + slope_f * (c * dsk), zfd,
+                      zr1 + slope_r * (c * dsk), zrd, g)  # fmt: skip
+        f = g[kk]
+        if f == 0.0 or hi - lo < 1e-14:
+            break
+        if (f > 0.0) == (f_lo > 0.0):
+            lo, f_lo = c, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = c, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+    return c
+
+
+MAX_SPLITS = 8
+
+
 @nb.njit(parallel=True, cache=True)
 def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_base, n_per,
-                 out_y, out_m, out_tr, out_ev, status):  # fmt: skip
+                 split, out_y, out_m, out_tr, out_ev, out_salt, status):  # fmt: skip
     """``n_per`` excitation periods of the RK4 map from ``y0`` at constant speeds ``v``
     (``p`` is ``(N_PARAM, M)``: parameter slot first, as in a kernel block), with
     its derivative: ``out_y`` (M, 8) the end state, ``out_m`` (M, 8, 8) ``d y_end / d y0``,
-    ``out_tr`` (M,) the RK4 quadrature of ``int tr J dt``, ``out_ev`` (M, 4) the events over the
-    run (lift-offs front, rear; damper direction switches front, rear), ``status`` (M,) 0 ok,
-    1 left the physical range. The road is the endless field in its periodic regime: period
-    index ``n_base`` on, where both axles are on the humps."""
+    ``out_tr`` (M,) the RK4 quadrature of ``int tr J dt`` plus ``ln |det S|`` of the saltation
+    matrices, ``out_ev`` (M, 4) the events over the run (lift-offs front, rear; damper
+    direction switches front, rear), ``out_salt`` (M,) the number of saltations applied,
+    ``status`` (M,) 0 ok, 1 left the physical range. The road is the endless field in its
+    periodic regime: period index ``n_base`` on, where both axles are on the humps.
+
+    With ``split`` each step is cut at the located instants a switching function
+    (:func:`switch_values`) changes sign, so every sub-step integrates a smooth field and the
+    map and its derivative keep RK4's order; where the field jumps (a damped unilateral tyre
+    touching down: its force jumps from 0 to ``-c e'``) the tangent is multiplied by the
+    saltation matrix. Without ``split`` this is the map of the constant-speed kernel, step for
+    step."""
     m_total = v.shape[0]
     n_sub = frac.shape[0]
     for i in nb.prange(m_total):
@@ -160,13 +353,18 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
         for q in range(8):
             y[q] = y0[i, q]
         tm = np.eye(8)
-        jr = np.empty((4, 8))
-        k1, k2, k3, k4 = np.empty(8), np.empty(8), np.empty(8), np.empty(8)
+        yt = np.empty(8)
+        tt = np.empty((8, 8))
+        ywork = np.empty(8)
+        w = np.empty((9, 8))
+        ks = np.empty((5, 8))
         d1, d2, d3, d4 = (np.empty((8, 8)), np.empty((8, 8)), np.empty((8, 8)),
                           np.empty((8, 8)))  # fmt: skip
-        ys = np.empty(8)
-        ts = np.empty((8, 8))
+        g0 = np.empty(N_SWITCH)
+        g1 = np.empty(N_SWITCH)
+        gw = np.empty(N_SWITCH)
         tr = 0.0
+        n_salt = 0
         ev = np.zeros(4, dtype=np.int64)
         prev_on_f, prev_on_r, prev_sf, prev_sr = True, True, 0.0, 0.0
         first = True
@@ -181,44 +379,78 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                 slope_r = ra * sr[k]
                 zf1 = fa * zf[k]
                 zr1 = ra * zr[k]
-                zf2 = zf1 + slope_f * (0.5 * dsk)
-                zr2 = zr1 + slope_r * (0.5 * dsk)
-                zf4 = zf1 + slope_f * dsk
-                zr4 = zr1 + slope_r * dsk
                 zfd = slope_f * v[i]
                 zrd = slope_r * v[i]
                 h = frac[k] * dt
-                hh = 0.5 * h
-                on_f, on_r, ddf, ddr, t1 = _stage(p, i, fast, act, y, zf1, zfd, zr1, zrd, tm, jr,
-                                                  k1, d1)  # fmt: skip
-                if not first:
-                    ev[0] += prev_on_f and not on_f
-                    ev[1] += prev_on_r and not on_r
-                    ev[2] += (ddf > 0.0) != (prev_sf > 0.0)
-                    ev[3] += (ddr > 0.0) != (prev_sr > 0.0)
-                first = False
-                prev_on_f, prev_on_r, prev_sf, prev_sr = on_f, on_r, ddf, ddr
-                for q in range(8):
-                    ys[q] = y[q] + hh * k1[q]
-                    for c in range(8):
-                        ts[q, c] = tm[q, c] + hh * d1[q, c]
-                t2 = _stage(p, i, fast, act, ys, zf2, zfd, zr2, zrd, ts, jr, k2, d2)[4]
-                for q in range(8):
-                    ys[q] = y[q] + hh * k2[q]
-                    for c in range(8):
-                        ts[q, c] = tm[q, c] + hh * d2[q, c]
-                t3 = _stage(p, i, fast, act, ys, zf2, zfd, zr2, zrd, ts, jr, k3, d3)[4]
-                for q in range(8):
-                    ys[q] = y[q] + h * k3[q]
-                    for c in range(8):
-                        ts[q, c] = tm[q, c] + h * d3[q, c]
-                t4 = _stage(p, i, fast, act, ys, zf4, zfd, zr4, zrd, ts, jr, k4, d4)[4]
-                h6 = h / 6.0
-                for q in range(8):
-                    y[q] += h6 * (k1[q] + 2.0 * (k2[q] + k3[q]) + k4[q])
-                    for c in range(8):
-                        tm[q, c] += h6 * (d1[q, c] + 2.0 * (d2[q, c] + d3[q, c]) + d4[q, c])
-                tr += h6 * (t1 + 2.0 * (t2 + t3) + t4)
+                a = 0.0
+                nsw = 0
+                if split:
+                    switch_values(p, i, fast, act, y, zf1, zfd, zr1, zrd, g0)
+                while True:
+                    d_tr, on_f, on_r, ddf, ddr = _substep(
+                        p, i, fast, act, y, tm, a, 1.0, h, dsk, zf1, slope_f, zr1, slope_r, zfd,
+                        zrd, nsw > 0, False, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                    kk = -1
+                    c = 1.0
+                    if split and nsw < MAX_SPLITS:
+                        switch_values(p, i, fast, act, yt, zf1 + slope_f * dsk, zfd,
+                                      zr1 + slope_r * dsk, zrd, g1)  # fmt: skip
+                        for s in range(N_SWITCH):
+                            if (g0[s] > 0.0) != (g1[s] > 0.0):
+                                cs = _crossing(p, i, fast, act, y, a, 1.0, h, dsk, zf1, slope_f,
+                                               zr1, slope_r, zfd, zrd, nsw > 0, s, g0[s], g1[s],
+                                               gw, ywork, ks)  # fmt: skip
+                                if cs < c:
+                                    c, kk = cs, s
+                    if kk >= 0:  # cut the step at the first crossing
+                        d_tr, on_f, on_r, ddf, ddr = _substep(
+                            p, i, fast, act, y, tm, a, c, h, dsk, zf1, slope_f, zr1, slope_r,
+                            zfd, zrd, nsw > 0, True, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                    if not first:
+                        ev[0] += prev_on_f and not on_f
+                        ev[1] += prev_on_r and not on_r
+                        ev[2] += (ddf > 0.0) != (prev_sf > 0.0)
+                        ev[3] += (ddr > 0.0) != (prev_sr > 0.0)
+                    first = False
+                    prev_on_f, prev_on_r, prev_sf, prev_sr = on_f, on_r, ddf, ddr
+                    tr += d_tr
+                    for q in range(8):
+                        y[q] = yt[q]
+                        for cc in range(8):
+                            tm[q, cc] = tt[q, cc]
+                    if kk < 0:
+                        break
+                    # the located crossing: a tyre's compression changing sign while its
+                    # unclipped force is positive makes the force jump by that force
+                    if kk == 2 or kk == 4:
+                        wheel = 4 if kk == 2 else 6
+                        rate = zfd if kk == 2 else zrd
+                        switch_values(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
+                                      zr1 + slope_r * (c * dsk), zrd, gw)  # fmt: skip
+                        raw = gw[kk + 1]
+                        before = (g0[kk] > 0.0) and (g0[kk + 1] > 0.0)
+                        after = (not g0[kk] > 0.0) and (raw > 0.0)
+                        jump = ((1.0 if after else 0.0) - (1.0 if before else 0.0)) * max(raw, 0.0)
+                        ed = y[wheel + 1] - rate
+                        if jump != 0.0 and ed != 0.0:
+                            # S = I + (f+ - f-) grad(g)^T / (dg/dt), g = T - (x_w - z):
+                            # only the wheel's acceleration jumps, so det S = 1
+                            fac = jump * (p[L.INV_MF, i] if kk == 2 else p[L.INV_MR, i]) / ed
+                            for cc in range(8):
+                                tm[wheel + 1, cc] += fac * tm[wheel, cc]
+                            n_salt += 1
+                    # the rest of the step starts on the switch: its side's switching values
+                    _rhs(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
+                         zr1 + slope_r * (c * dsk), zrd, ywork)  # fmt: skip
+                    eps = 1e-9 * (1.0 - c) * h
+                    for q in range(8):
+                        ywork[q] = y[q] + eps * ywork[q]
+                    switch_values(p, i, fast, act, ywork, zf1 + slope_f * (c * dsk) + eps * zfd,
+                                  zfd, zr1 + slope_r * (c * dsk) + eps * zrd, zrd, g0)  # fmt: skip
+                    a = c
+                    nsw += 1
+                    if 1.0 - a <= 1e-14:
+                        break
                 if out_of_range(p, i, y[0], y[2], y[4], y[6]):
                     ok = False
                     break
@@ -230,5 +462,6 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
             for c in range(8):
                 out_m[i, q, c] = tm[q, c] if ok else np.nan
         out_tr[i] = tr
+        out_salt[i] = n_salt
         for q in range(4):
             out_ev[i, q] = ev[q]
