@@ -171,13 +171,31 @@ def test_halfcar_multipliers_converge_at_fourth_order_with_steps_cut_at_the_damp
     _, ref = _halfcar_mu(30.0, 4096)
     steps = np.array([128, 256, 512, 1024])
     runs = [_halfcar_mu(30.0, int(n)) for n in steps]
-    assert all(ds["events"].values[0].tolist() == [0, 0, 2, 2] for ds, _ in runs)
+    assert all(ds["events"].values[0].tolist() == [0, 0, 2, 2, 0, 0] for ds, _ in runs)
     errors = [np.max(np.abs(mu - ref)) for _, mu in runs]
     assert _order(steps, errors) > 3.8, errors
     liouville = [float(ds["liouville_residual"].values[0]) for ds, _ in runs]
     assert _order(steps, liouville) > 3.8 and liouville[2] < 1e-8, liouville
     _, plain = _halfcar_mu(30.0, 1024, split=False)
     assert np.max(np.abs(plain - ref)) > 1e4 * errors[-1]
+
+
+def test_bump_stop_engagements_are_switches_too():
+    """Stops 5 mm from the static position engage on the 15 mm humps at 29.5 km/h (a kink in
+    the suspension force: the stop's force starts from zero). With the steps cut there the
+    multipliers converge at 4th order; without, they do not. Each engagement is an event."""
+    veh = rc.Vehicle(stop_jounce=0.005, stop_rebound=0.005)
+    _, ref = _halfcar_mu(29.5, 4096, veh)
+    steps = np.array([128, 256, 512, 1024])
+    runs = [_halfcar_mu(29.5, int(n), veh) for n in steps]
+    ev = runs[0][0]["events"].values[0]
+    assert ev[4] >= 1 and ev[5] >= 1, ev
+    errors = [np.max(np.abs(mu - ref)) for _, mu in runs]
+    assert _order(steps, errors) > 3.8, errors
+    _, plain = _halfcar_mu(29.5, 1024, veh, split=False)
+    assert np.max(np.abs(plain - ref)) > 1e4 * errors[-1]
+    free = _halfcar_mu(29.5, 256)[0]["events"].values[0]
+    assert free[4] == free[5] == 0
 
 
 def test_a_damped_tyre_touching_down_is_crossed_by_its_saltation_matrix():
@@ -238,8 +256,8 @@ def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_
     h = first_grazing["parameter"]
     sides = [an.halfcar_orbits([rc.kmh_to_ms(29.5)], road=rc.HumpField(h=h * f))["events"].values[0]
              for f in (1 - 1e-7, 1 + 1e-7)]  # fmt: skip
-    assert sides[0].tolist() == list(first_grazing["events_before"]) == [0, 0, 2, 2]
-    assert sides[1].tolist() == list(first_grazing["events_after"]) == [0, 1, 2, 2]
+    assert sides[0].tolist() == list(first_grazing["events_before"]) == [0, 0, 2, 2, 0, 0]
+    assert sides[1].tolist() == list(first_grazing["events_after"]) == [0, 1, 2, 2, 0, 0]
     mu = np.array(torus["multipliers"])
     assert abs(abs(complex(*mu[0])) - 1) < 1e-6 and abs(mu[0][1]) > 1e-3
 

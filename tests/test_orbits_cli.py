@@ -22,7 +22,8 @@ def test_orbit_json(capsys):
     mu = np.array(out["multipliers"])
     assert mu.shape == (8, 2) and np.hypot(*mu.T).max() == pytest.approx(out["max_modulus"])
     assert set(out["point"]) == {"x_b", "dx_b", "theta", "dtheta", "x_f", "dx_f", "x_r", "dx_r"}
-    assert out["events"]["damper_switch_front"] == 2
+    assert out["events"]["damper_switch_front"] == 2 and out["saltations"] == 0
+    assert out["liouville_residual"] < 1e-8
     assert max(out["floquet_exponents"]) == pytest.approx(-0.213, abs=0.005)
 
 

@@ -226,6 +226,10 @@ MUTANTS = [
     Mutant("M55", "orbits", "analysis/_orbits.py", "        if ev == ev_a:\n            lo, lo_x",
            "        if ev != ev_a:\n            lo, lo_x",
            "grazing bisection keeps the wrong half"),
+    Mutant("M56", "orbits", "integrate/_tangent.py",
+           "    if act:\n        g[6] = -d_f - p[L.STOP_JOUNCE, i]",
+           "    if False:\n        g[6] = -d_f - p[L.STOP_JOUNCE, i]",
+           "orbit kernel: a stop's engagement is not a switch"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

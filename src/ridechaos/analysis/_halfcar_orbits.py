@@ -26,7 +26,8 @@ from ridechaos.integrate._tangent import orbit_kernel
 from ridechaos.model import STATE_NAMES, Vehicle
 from ridechaos.road import HumpField
 
-EVENT_NAMES = ("lift_off_front", "lift_off_rear", "damper_switch_front", "damper_switch_rear")
+EVENT_NAMES = ("lift_off_front", "lift_off_rear", "damper_switch_front", "damper_switch_rear",
+               "stop_front", "stop_rear")
 
 # parameters a branch can be continued in: name -> (object, field)
 CONTINUATION_PARAMETERS = {
@@ -90,7 +91,7 @@ class HalfCarMap:
         out_y = np.empty((m, 8))
         out_m = np.empty((m, 8, 8))
         out_tr = np.empty(m)
-        out_ev = np.empty((m, 4), dtype=np.int64)
+        out_ev = np.empty((m, len(EVENT_NAMES)), dtype=np.int64)
         out_salt = np.empty(m, dtype=np.int64)
         status = np.empty(m, dtype=np.int8)
         with threads_for(m):  # waking the thread pool for one orbit costs 20x the orbit
@@ -218,6 +219,7 @@ def halfcar_orbit(speed: float, vehicle: Vehicle = Vehicle(), road: HumpField = 
                 iterations=int(ds["iterations"].values[0]), period=road.period / speed, n=int(n),
                 liouville_residual=float(ds["liouville_residual"].values[0]), parameter=speed)  # fmt: skip
     orb.events = {k: int(x) for k, x in zip(EVENT_NAMES, ds["events"].values[0], strict=True)}
+    orb.saltations = int(ds["saltations"].values[0])
     return orb
 
 

@@ -48,6 +48,7 @@ def orbit(vehicle, road, numerics, speed, n, as_json):
     v = _speed(speed)
     orb = halfcar_orbit(v, vehicle, road, numerics, n)
     out = {"speed_kmh": speed, **orb.to_dict(), "events": orb.events,
+           "saltations": orb.saltations,
            "point": dict(zip(STATE_NAMES, orb.to_dict()["point"], strict=True))}  # fmt: skip
     if not orb.converged:
         out["note"] = ("Newton did not converge: no period-n orbit near the state after the "
@@ -63,7 +64,8 @@ def orbit(vehicle, road, numerics, speed, n, as_json):
                f"{orb.liouville_residual:.1e}")  # fmt: skip
     for z in orb.multipliers:
         click.echo(f"  mu = {z.real:+.6f} {z.imag:+.6f}i   |mu| = {abs(z):.6f}")
-    click.echo("  events per orbit: " + ", ".join(f"{k} {v}" for k, v in orb.events.items()))
+    click.echo("  events per orbit: " + ", ".join(f"{k} {v}" for k, v in orb.events.items())
+               + f"; saltations (touchdowns with a force jump) {orb.saltations}")
     return 0
 
 
@@ -97,6 +99,7 @@ def continue_command(vehicle, road, numerics, parameter, p_from, p_to, speed, n,
     import xarray as xr
 
     from ridechaos.analysis import continue_halfcar
+    from ridechaos.analysis._halfcar_orbits import EVENT_NAMES
     from ridechaos.integrate import configuration
     from ridechaos.io import save_dataset
     from ridechaos.model import STATE_NAMES
@@ -116,8 +119,7 @@ def continue_command(vehicle, road, numerics, parameter, p_from, p_to, speed, n,
          "residual": ("point_index", br.residual),
          "events": (("point_index", "event"), np.array(br.events, dtype=np.int64))},
         coords={"parameter": ("point_index", br.parameter), "variable": list(STATE_NAMES),
-                "mu": np.arange(8), "event": ["lift_off_front", "lift_off_rear",
-                                              "damper_switch_front", "damper_switch_rear"]},
+                "mu": np.arange(8), "event": list(EVENT_NAMES)},
         attrs={"title": "ridechaos branch of periodic orbits", "kind": "branch",
                "parameter_name": parameter, "parameter_label": label,
                "parameter_display_scale": scale, "reached_end": int(br.reached),

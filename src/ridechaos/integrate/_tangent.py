@@ -6,8 +6,8 @@ tangent matrix through the same RK4 stages (the variational equations of the dis
 the analytic Jacobian of the accelerations. Steps are cut where a switching function changes
 sign (damper direction, tyre contact, stop engagement), so every sub-step integrates a smooth
 field, and a damped tyre's touchdown is crossed through its saltation matrix. It also integrates
-``tr J`` (for the Liouville check) and counts the events of a period: damper direction switches
-and tyre lift-offs.
+``tr J`` (for the Liouville check) and counts the events of a period: damper direction switches,
+tyre lift-offs and stop engagements.
 """
 
 import math
@@ -217,6 +217,18 @@ def _substep(p, i, fast, act, y, tm, a, b, h, dsk, zf1, slope_f, zr1, slope_r, z
     return h6 * (t1 + 2.0 * (t2 + t3) + t4), on_f, on_r, ddf, ddr
 
 
+@nb.njit(cache=True)
+def stops_engaged(p, i, act, y):
+    """Whether the front and the rear suspension are beyond a stop's clearance."""
+    if not act:
+        return False, False
+    sth, _ = small_sin_cos(y[2])
+    d_f = y[0] - p[L.L_F, i] * sth - y[4]
+    d_r = y[0] + p[L.L_R, i] * sth - y[6]
+    return ((-d_f - p[L.STOP_JOUNCE, i] > 0.0 or d_f - p[L.STOP_REBOUND, i] > 0.0),
+            (-d_r - p[L.STOP_JOUNCE, i] > 0.0 or d_r - p[L.STOP_REBOUND, i] > 0.0))  # fmt: skip
+
+
 N_SWITCH = 10  # damper rates (2), tyre compressions and raw tyre forces (4), stop overlaps (4)
 
 
@@ -335,10 +347,11 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
     (``p`` is ``(N_PARAM, M)``: parameter slot first, as in a kernel block), with
     its derivative: ``out_y`` (M, 8) the end state, ``out_m`` (M, 8, 8) ``d y_end / d y0``,
     ``out_tr`` (M,) the RK4 quadrature of ``int tr J dt`` plus ``ln |det S|`` of the saltation
-    matrices, ``out_ev`` (M, 4) the events over the run (lift-offs front, rear; damper
-    direction switches front, rear), ``out_salt`` (M,) the number of saltations applied,
-    ``status`` (M,) 0 ok, 1 left the physical range. The road is the endless field in its
-    periodic regime: period index ``n_base`` on, where both axles are on the humps.
+    matrices, ``out_ev`` (M, 6) the events over the run (lift-offs front, rear; damper
+    direction switches front, rear; stop engagements front, rear), ``out_salt`` (M,) the
+    number of saltations applied, ``status`` (M,) 0 ok, 1 left the physical range. The road
+    is the endless field in its periodic regime: period index ``n_base`` on, where both axles
+    are on the humps.
 
     With ``split`` each step is cut at the located instants a switching function
     (:func:`switch_values`) changes sign, so every sub-step integrates a smooth field and the
@@ -365,8 +378,9 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
         gw = np.empty(N_SWITCH)
         tr = 0.0
         n_salt = 0
-        ev = np.zeros(4, dtype=np.int64)
+        ev = np.zeros(6, dtype=np.int64)
         prev_on_f, prev_on_r, prev_sf, prev_sr = True, True, 0.0, 0.0
+        prev_st_f, prev_st_r = False, False
         first = True
         dt = ds / v[i]
         ok = True
@@ -406,13 +420,17 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                         d_tr, on_f, on_r, ddf, ddr = _substep(
                             p, i, fast, act, y, tm, a, c, h, dsk, zf1, slope_f, zr1, slope_r,
                             zfd, zrd, nsw > 0, True, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                    st_f, st_r = stops_engaged(p, i, act, yt)
                     if not first:
                         ev[0] += prev_on_f and not on_f
                         ev[1] += prev_on_r and not on_r
                         ev[2] += (ddf > 0.0) != (prev_sf > 0.0)
                         ev[3] += (ddr > 0.0) != (prev_sr > 0.0)
+                        ev[4] += st_f and not prev_st_f
+                        ev[5] += st_r and not prev_st_r
                     first = False
                     prev_on_f, prev_on_r, prev_sf, prev_sr = on_f, on_r, ddf, ddr
+                    prev_st_f, prev_st_r = st_f, st_r
                     tr += d_tr
                     for q in range(8):
                         y[q] = yt[q]
@@ -463,5 +481,5 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                 out_m[i, q, c] = tm[q, c] if ok else np.nan
         out_tr[i] = tr
         out_salt[i] = n_salt
-        for q in range(4):
+        for q in range(6):
             out_ev[i, q] = ev[q]
