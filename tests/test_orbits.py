@@ -386,6 +386,33 @@ def test_branch_switching_at_period_doublings_of_a_forced_duffing_oscillator():
                          stop=0.3, period=period)  # fmt: skip
 
 
+def test_branch_switching_on_the_half_car_at_a_period_doubling_of_high_humps():
+    """At 44 km/h the period-1 orbit period-doubles on 112 mm humps. The switched branch is
+    made of true period-2 orbits (P^2(y) = y, P(y) != y), born stable (supercritical), whose
+    split grows like the square root of the distance to the doubling."""
+    from ridechaos.analysis._halfcar_orbits import HalfCarMap
+
+    v = rc.kmh_to_ms(44.0)
+    br = an.continue_halfcar("hump-height", 0.10, 0.12, speed=v)
+    pd = [b for b in br.bifurcations if b["kind"] == "period-doubling"]
+    assert len(pd) == 1 and 0.111 < pd[0]["parameter"] < 0.113
+    two = an.switch_halfcar_branch("hump-height", pd[0], 0.12, speed=v)
+    assert two.reached and np.all(two.stable[1:6])
+    split = []
+    for h, y in zip(two.parameter[1:8], two.points[1:8], strict=True):
+        road = rc.HumpField(h=float(h))
+        p1 = HalfCarMap(road=road).evaluate_batch(y, [v])[0][0]
+        p2 = HalfCarMap(road=road, n=2).evaluate_batch(y, [v])[0][0]
+        assert np.max(np.abs(p2 - y)) < 1e-10
+        split.append(np.linalg.norm(p1 - y))
+    split = np.array(split)
+    assert split.min() > 1e-3
+    ratio = split[1:] ** 2 / (two.parameter[2:8] - pd[0]["parameter"])
+    assert ratio.max() / ratio.min() < 1.2, ratio
+    with pytest.raises(ValueError, match="period doubling"):
+        an.switch_halfcar_branch("hump-height", {"kind": "torus", "parameter": 0.1}, 0.12, speed=v)
+
+
 def test_two_parameter_continuation_follows_mathieus_b1_curve_to_its_small_q_series():
     """The period doubling b_1(q) of the Mathieu equation, located at q = 1 (-0.1102488170),
     followed in (a, q) down to q = 0.01, where b_1 = 1 - q - q^2/8 + q^3/64 - q^4/1536 + ...

@@ -230,6 +230,10 @@ MUTANTS = [
            "    if act:\n        g[6] = -d_f - p[L.STOP_JOUNCE, i]",
            "    if False:\n        g[6] = -d_f - p[L.STOP_JOUNCE, i]",
            "orbit kernel: a stop's engagement is not a switch"),
+    Mutant("M57", "orbits", "analysis/_halfcar_orbits.py",
+           "ev_2n, events_2n = _halfcar_evaluators(parameter, vehicle, road, numerics, speed, 2 * n)",
+           "ev_2n, events_2n = _halfcar_evaluators(parameter, vehicle, road, numerics, speed, n)",
+           "half-car branch switching continues the period-n map"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

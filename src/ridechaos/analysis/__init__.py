@@ -22,6 +22,7 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "continue_bifurcation": "ridechaos.analysis._curves", "bifurcation_test_functions": _O,
     "Orbit": _O, "Branch": _O,
     "halfcar_orbits": _H, "halfcar_orbit": _H, "continue_halfcar": _H, "HalfCarMap": _H,
+    "switch_halfcar_branch": _H,
     "CONTINUATION_PARAMETERS": _H, "stability_boundary": _H, "boundary_curves": _H,
     "continue_halfcar_bifurcation": _H,
     "basins": "ridechaos.analysis._basins", "wilson_interval": "ridechaos.analysis._basins",

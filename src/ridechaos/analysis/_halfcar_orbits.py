@@ -19,6 +19,7 @@ from ridechaos.analysis._orbits import (
     Orbit,
     _continue,
     sorted_multipliers,
+    switch_with,
 )
 from ridechaos.integrate import Numerics
 from ridechaos.integrate._api import _pack_vehicles, configuration, threads_for
@@ -230,6 +231,44 @@ def _apply(parameter, value, vehicle, road):
     return vehicle.replace(**{fld: value}), road
 
 
+def _halfcar_evaluators(parameter, vehicle, road, numerics, speed, n):
+    """``(evaluate, events_of)`` of the period-``n`` map as functions of ``(y, p)``, with ``p``
+    the value of ``parameter`` (the other ones fixed). A value outside the parameter's domain
+    (a negative hump height, say) gives NaN, so the continuation halves its step there."""
+    base = HalfCarMap(vehicle, road, numerics, n)
+
+    def hmap_for(value):
+        if parameter == "speed":
+            if not value > 0:
+                raise ValueError("speed must be > 0")
+            return base, value
+        if parameter == "hump-height":
+            if not value >= 0:
+                raise ValueError("hump height must be >= 0")
+            return base.with_hump_height(value), speed
+        veh, rd = _apply(parameter, value, vehicle, road)
+        return HalfCarMap(veh, rd, numerics, n), speed
+
+    def evaluate(y, p):
+        try:
+            hm, v = hmap_for(p)
+        except ValueError:
+            return np.full(8, np.nan), np.full((8, 8), np.nan), np.nan
+        py, mm, tr, _, st = hm.evaluate_batch(y[None], [v])
+        if st[0] != 0:
+            return np.full(8, np.nan), np.full((8, 8), np.nan), np.nan
+        return py[0], mm[0], float(tr[0])
+
+    def events_of(y, p):
+        try:
+            hm, v = hmap_for(p)
+        except ValueError:
+            return ()
+        return tuple(int(e) for e in hm.evaluate_batch(y[None], [v])[3][0])
+
+    return evaluate, events_of
+
+
 def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle = Vehicle(),
                      road: HumpField = HumpField(), numerics: Numerics = Numerics(),
                      speed: float | None = None, n: int = 1, y0=None, ds: float | None = None,
@@ -244,27 +283,7 @@ def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle
                          f"got {parameter!r}")  # fmt: skip
     if parameter != "speed" and not (speed is not None and speed > 0):
         raise ValueError("continuation in a vehicle or road parameter needs a speed > 0")
-    base = HalfCarMap(vehicle, road, numerics, n)
-
-    def hmap_for(value):
-        if parameter == "speed":
-            return base, value
-        if parameter == "hump-height":
-            return base.with_hump_height(value), speed
-        veh, rd = _apply(parameter, value, vehicle, road)
-        return HalfCarMap(veh, rd, numerics, n), speed
-
-    def evaluate(y, p):
-        hm, v = hmap_for(p)
-        py, mm, tr, _, st = hm.evaluate_batch(y[None], [v])
-        if st[0] != 0:
-            return np.full(8, np.nan), np.full((8, 8), np.nan), np.nan
-        return py[0], mm[0], float(tr[0])
-
-    def events_of(y, p):
-        hm, v = hmap_for(p)
-        return tuple(int(e) for e in hm.evaluate_batch(y[None], [v])[3][0])
-
+    evaluate, events_of = _halfcar_evaluators(parameter, vehicle, road, numerics, speed, n)
     if y0 is None:
         v0, veh0, rd0 = (start, vehicle, road) if parameter == "speed" else (
             speed, *_apply(parameter, start, vehicle, road))  # fmt: skip
@@ -276,6 +295,29 @@ def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle
                    max_points=max_points, events_of=events_of, name=parameter,
                    locate_tol=1e-9)  # fmt: skip
     return br
+
+
+def switch_halfcar_branch(parameter: str, bifurcation: dict, stop: float,
+                          vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
+                          numerics: Numerics = Numerics(), speed: float | None = None,
+                          n: int = 1, ds: float = 0.01, ds_max: float = 0.05,
+                          tol: float = 1e-10, max_points: int = 2000) -> Branch:  # fmt: skip
+    """Switch at a period doubling of the half car's period-``n`` branch (a
+    ``"period-doubling"`` entry of :func:`continue_halfcar` with the same arguments) onto the
+    period-``2n`` branch, continued towards ``stop`` with detection and events as there."""
+    if bifurcation.get("kind") != "period-doubling":
+        raise ValueError(f"branch switching is for a period doubling, got {bifurcation.get('kind')!r}")
+    if parameter != "speed" and not (speed is not None and speed > 0):
+        raise ValueError("continuation in a vehicle or road parameter needs a speed > 0")
+    p0 = float(bifurcation["parameter"])
+    if not abs(stop - p0) > 0:
+        raise ValueError("stop must differ from the period doubling's parameter")
+    ev_n, _ = _halfcar_evaluators(parameter, vehicle, road, numerics, speed, n)
+    ev_2n, events_2n = _halfcar_evaluators(parameter, vehicle, road, numerics, speed, 2 * n)
+    return switch_with(ev_n, ev_2n, np.asarray(bifurcation["point"], dtype=float), p0,
+                       float(stop), ds=ds, ds_max=ds_max, tol=tol, max_iter=12,
+                       max_points=max_points, parameter=parameter, locate_tol=1e-9,
+                       events_of=events_2n)  # fmt: skip
 
 
 def stability_boundary(speeds, parameter: str, start: float, stop: float,

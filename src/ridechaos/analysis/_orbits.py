@@ -587,19 +587,33 @@ def switch_branch(family: Callable, bifurcation: dict, *, stop: float, period, n
     _check_shooting(period_of(p0), n, steps)
     if not abs(stop - p0) > 0:
         raise ValueError("stop must differ from the period doubling's parameter")
-    _, m1, _ = _ode_evaluator(family, period_of, steps, n)(y0, p0)
+    return switch_with(_ode_evaluator(family, period_of, steps, n),
+                       _ode_evaluator(family, period_of, steps, 2 * n), y0, p0, float(stop),
+                       ds=ds, ds_max=ds_max, tol=tol, max_iter=max_iter,
+                       max_points=max_points, parameter=parameter,
+                       locate_tol=locate_tol)  # fmt: skip
+
+
+def switch_with(evaluate_n: Callable, evaluate_2n: Callable, y0, p0: float, stop: float, *,
+                ds: float, ds_max: float, tol: float, max_iter: int, max_points: int,
+                parameter: str, locate_tol: float, events_of=None) -> Branch:  # fmt: skip
+    """Branch switching on evaluators: the period-``n`` map's eigenvector of ``mu = -1`` at
+    the doubling ``(y0, p0)`` is the first step of the period-``2n`` branch (see
+    :func:`switch_branch`); shared by the generic layer and the half car."""
+    _, m1, _ = evaluate_n(y0, p0)
+    if not np.all(np.isfinite(m1)):
+        raise ValueError(f"the map cannot be evaluated at {parameter} = {p0:g}")
     w, vecs = np.linalg.eig(m1)
     k = int(np.argmin(np.abs(w + 1.0)))
     if abs(w[k] + 1.0) > 1e-3:
         raise ValueError(f"no multiplier -1 at {parameter} = {p0:g} (nearest {w[k]:.4g})")
     e = np.real(vecs[:, k])
     e /= np.linalg.norm(e)
-    ev2 = _ode_evaluator(family, period_of, steps, 2 * n)
     with np.errstate(over="ignore", invalid="ignore"):  # a rejected predictor may blow up
-        br = _continue(ev2, y0, p0, float(stop), ds0=ds, ds_max=ds_max, tol=tol,
-                       max_iter=max_iter, max_points=max_points, events_of=None, name=parameter,
-                       locate_tol=locate_tol, start_tangent=e)  # fmt: skip
-    span = abs(float(stop) - p0)
+        br = _continue(evaluate_2n, y0, p0, stop, ds0=ds, ds_max=ds_max, tol=tol,
+                       max_iter=max_iter, max_points=max_points, events_of=events_of,
+                       name=parameter, locate_tol=locate_tol, start_tangent=e)  # fmt: skip
+    span = abs(stop - p0)
     br.bifurcations = [b for b in br.bifurcations
                        if not (b["kind"] == "fold" and abs(b["parameter"] - p0) < 1e-6 * span)]
     return br
