@@ -484,3 +484,17 @@ def test_half_car_torus_followed_in_speed_and_hump_height_meets_the_per_speed_bo
     assert str(sb["loss_kind"].values[0]) == "torus"
     assert float(sb["loss_value"].values[0]) == pytest.approx(cur.p[i], rel=1e-6)
     assert np.all(np.diff(cur.q) < 0) and cur.p[-1] > cur.p[0]  # higher humps needed lower down
+
+
+def test_a_parameter_outside_its_domain_is_a_failed_step_not_an_error():
+    """A continuation step that lands on a negative hump height (or speed) is rejected like a
+    failed corrector (NaN), so the continuation halves its step instead of raising."""
+    from ridechaos.analysis._halfcar_orbits import _halfcar_evaluators
+
+    ev, events = _halfcar_evaluators("hump-height", rc.Vehicle(), rc.HumpField(), rc.Numerics(),
+                                     rc.kmh_to_ms(28.0), 1)  # fmt: skip
+    py, m, tr = ev(np.zeros(8), -0.01)
+    assert np.all(np.isnan(py)) and np.all(np.isnan(m)) and events(np.zeros(8), -0.01) == ()
+    assert np.all(np.isfinite(ev(np.zeros(8), 0.01)[0]))
+    ev_v, _ = _halfcar_evaluators("speed", rc.Vehicle(), rc.HumpField(), rc.Numerics(), None, 1)
+    assert np.all(np.isnan(ev_v(np.zeros(8), -1.0)[0]))

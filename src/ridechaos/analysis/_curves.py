@@ -92,17 +92,22 @@ def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, s
                         [abs(p_scale) if p_scale else abs(stop - start), abs(stop - start)]])
 
     def g_of(z):
+        """``(G(z), multipliers, dG_state/dz_state)``: the state block of the extended
+        system's Jacobian is the map's own tangent, ``M - I`` (exact, free with every
+        evaluation; the state's scale is one number, so scaling leaves ``M`` as it is)."""
         x = z * w
+        bad = np.full(d + 1, np.nan), np.full(d, np.nan), None
         if not np.all(np.isfinite(x)):
-            return np.full(d + 1, np.nan), np.full(d, np.nan)
+            return bad
         try:
             py, m = evaluate(x[:d], x[d], x[d + 1])
         except ValueError:  # a parameter out of its range (a hump height < 0, ...)
-            return np.full(d + 1, np.nan), np.full(d, np.nan)
+            return bad
         if not np.all(np.isfinite(m)):
-            return np.full(d + 1, np.nan), np.full(d, np.nan)
+            return bad
         mu = sorted_multipliers(m)
-        return np.concatenate([(py - x[:d]) / w[:d], [_curve_test(mu, kind)]]), mu
+        return (np.concatenate([(py - x[:d]) / w[:d], [_curve_test(mu, kind)]]), mu,
+                np.asarray(m) - np.eye(d))  # fmt: skip
 
     def jac(z):
         cols = []
@@ -113,13 +118,28 @@ def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, s
             cols.append((g_of(z + e)[0] - g_of(z - e)[0]) / (2 * h))
         return np.array(cols).T
 
-    def newton_on(z, extra_row, extra_rhs):
-        """Newton on G(z) = 0 plus one linear condition ``extra_row . z = extra_rhs``."""
+    def newton_on(z, extra_row, extra_rhs, j0=None):
+        """Newton on G(z) = 0 plus one linear condition ``extra_row . z = extra_rhs``. The
+        parameter columns and the test function's row of the Jacobian (central differences,
+        ``2 (d + 2)`` evaluations) are taken once, at the start or from ``j0`` (the previous
+        point's, which the tangent needed anyway), and kept; the state block is the exact
+        ``M - I`` of each iterate; the last step is a full Newton step. Returns ``(z,
+        multipliers, residual, the Jacobian of that step)`` (the tangent at ``z`` reuses it)."""
+        fresh = j0 is None
+        jz = jac(z) if fresh else j0.copy()
+        last = np.inf
         for _ in range(max_iter):
-            f, mu = g_of(z)
+            f, mu, mi = g_of(z)
             if not np.all(np.isfinite(f)):
                 return None
-            a = np.vstack([jac(z), extra_row])
+            size = float(np.max(np.abs(f)))
+            if not fresh and size > 0.25 * last:  # the kept rows no longer contract: renew
+                jz, fresh = jac(z), True
+            last = size
+            if not np.all(np.isfinite(jz)):
+                return None
+            jz[:d, :d] = mi
+            a = np.vstack([jz, extra_row])
             rhs = -np.concatenate([f, [extra_row @ z - extra_rhs]])
             try:
                 dz = np.linalg.solve(a, rhs)
@@ -127,8 +147,11 @@ def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, s
                 return None
             z = z + dz
             if np.max(np.abs(dz)) < tol * (1.0 + np.max(np.abs(z))):
-                f, mu = g_of(z)
-                return z, mu, float(np.max(np.abs(f)))
+                if not fresh:  # kept rows converge linearly: one full Newton step to end
+                    jz, fresh = jac(z), True
+                    continue
+                f, mu, _ = g_of(z)
+                return z, mu, float(np.max(np.abs(f))), jz
         return None
 
     # polish the located point at q = start (q held by the extra row)
@@ -139,20 +162,22 @@ def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, s
     if got is None:
         raise ValueError(f"the {kind} at {names[0]} = {p0:g} could not be put on the extended "
                          "system")  # fmt: skip
-    z, mu, res = got
+    z, mu, res, jz = got
     direction = np.sign(stop - start)
 
-    def tangent(z, prev=None):
-        jz = jac(z)
+    def tangent(z, prev=None, jz=None):
+        """The curve's unit tangent at ``z`` (from ``jz``, the Jacobian there, when given) and
+        that Jacobian; None where the Jacobian is not finite."""
+        jz = jac(z) if jz is None else jz
         if not np.all(np.isfinite(jz)):  # a neighbour left the physical range
-            return None
+            return None, None
         _, _, vt = np.linalg.svd(jz)
         t = vt[-1]
         if prev is not None:
-            return t if t @ prev >= 0 else -t
-        return t if np.sign(t[d + 1]) == direction else -t
+            return (t if t @ prev >= 0 else -t), jz
+        return (t if np.sign(t[d + 1]) == direction else -t), jz
 
-    t = tangent(z)
+    t, jz = tangent(z, None, jz)
     if t is None:
         raise ValueError(f"the extended system has no derivative at the {kind}")
     zs, mus, res_list = [z], [mu], [res]
@@ -160,17 +185,17 @@ def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, s
     step = ds
     while len(zs) < max_points:
         pred = zs[-1] + step * t
-        got = newton_on(pred, t, t @ pred)
+        got = newton_on(pred, t, t @ pred, jz)
         if got is None:
             step *= 0.5
             if step < 1e-8 * ds_max:
                 break
             continue
-        z, mu, res = got
+        z, mu, res, jz = got
         zs.append(z)
         mus.append(mu)
         res_list.append(res)
-        t = tangent(z, t)
+        t, jz = tangent(z, t, jz)
         if t is None:
             break
         step = min(step * 1.5, ds_max)
@@ -179,9 +204,9 @@ def follow_bifurcation(evaluate: Callable, bifurcation: dict, *, start: float, s
             # end exactly at q = stop: Newton with q held, from the chord's interpolation
             za = zs[-2]
             f = (stop / w[d + 1] - za[d + 1]) / (z[d + 1] - za[d + 1])
-            end = newton_on(za + f * (z - za), row_q, stop / w[d + 1])
+            end = newton_on(za + f * (z - za), row_q, stop / w[d + 1], jz)
             if end is not None:
-                zs[-1], mus[-1], res_list[-1] = end
+                zs[-1], mus[-1], res_list[-1] = end[:3]
             break
     xs = np.array(zs) * w
     return BifurcationCurve(kind=kind, p=xs[:, d], q=xs[:, d + 1], points=xs[:, :d],
