@@ -149,7 +149,8 @@ def test_halfcar_orbits_batched_equal_one_at_a_time_and_match_the_sweep():
     rate = min(m["damping_ratio"] * 2 * np.pi * m["frequency_hz"]
                for m in rc.integrate.modes(rc.Vehicle()))  # fmt: skip
     np.testing.assert_allclose(ds["floquet_exponent"].values, -rate, rtol=0.02)
-    assert np.all(ds["liouville_residual"].values < 1e-6)
+    # the discrete map against the flow, 4th order in the step: 2.9e-8 at 30 km/h, 7e-11 at 100
+    assert np.all(ds["liouville_residual"].values < 5e-8)
 
 
 def _halfcar_mu(speed_kmh, steps, vehicle=rc.Vehicle(), road=rc.HumpField(), split=True):
