@@ -70,10 +70,22 @@ def test_map_draws_the_boundary_traced_by_two_parameter_continuation(tmp_path, c
                  "--boundary-curves", "--quiet", "--out", str(out)]) == 0  # fmt: skip
     ds = load_dataset(out / "map.nc")
     assert ds.sizes["curve"] >= 1 and set(ds["curve_kind"].values) == {"torus"}
-    cs, cv = ds["curve_speed"].values.ravel(), ds["curve_value"].values.ravel()
-    ok = np.isfinite(cs)
+    cs, cv = ds["curve_speed"].values, ds["curve_value"].values
+    checked = 0
     for v, h in zip(ds["boundary_speed"].values, ds["loss_value"].values, strict=True):
-        if np.isfinite(h):  # some point of a curve within 1 % of the speed span and 0.2 mm
-            near = (np.abs(cs[ok] - v) < 0.01 * 0.56) & (np.abs(cv[ok] - h) < 2e-4)
-            assert near.any()
+        if not np.isfinite(h):
+            continue
+        # some segment of a traced curve crosses this speed within 0.2 mm of the boundary
+        hits = []
+        for c_s, c_v in zip(cs, cv, strict=True):
+            ok = np.isfinite(c_s)
+            a_s, a_v = c_s[ok], c_v[ok]
+            for k in range(a_s.size - 1):
+                lo, hi = sorted((a_s[k], a_s[k + 1]))
+                if lo <= v <= hi and hi > lo:
+                    f = (v - a_s[k]) / (a_s[k + 1] - a_s[k])
+                    hits.append(abs(a_v[k] + f * (a_v[k + 1] - a_v[k]) - h))
+        assert hits and min(hits) < 2e-4, (v, h, hits)
+        checked += 1
+    assert checked >= 2
     assert (out / "map.png").exists()
