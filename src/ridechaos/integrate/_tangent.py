@@ -361,7 +361,10 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
     step."""
     m_total = v.shape[0]
     n_sub = frac.shape[0]
-    for i in nb.prange(m_total):
+    for lane in nb.prange(m_total):
+        # one integer type for the lane in the typed body and in the parallel loop's (where
+        # the index is unsigned): the called functions then compile for one signature, not two
+        i = np.int64(lane)
         y = np.empty(8)
         for q in range(8):
             y[q] = y0[i, q]
@@ -403,7 +406,9 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                 while True:
                     d_tr, on_f, on_r, ddf, ddr = _substep(
                         p, i, fast, act, y, tm, a, 1.0, h, dsk, zf1, slope_f, zr1, slope_r, zfd,
-                        zrd, nsw > 0, False, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                        zrd, nsw > 0, nsw < 0, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                    # (side_end as runtime bools, False here and True below: a literal would
+                    # make a second signature of _substep to compile)
                     kk = -1
                     c = 1.0
                     if split and nsw < MAX_SPLITS:
@@ -419,7 +424,7 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                     if kk >= 0:  # cut the step at the first crossing
                         d_tr, on_f, on_r, ddf, ddr = _substep(
                             p, i, fast, act, y, tm, a, c, h, dsk, zf1, slope_f, zr1, slope_r,
-                            zfd, zrd, nsw > 0, True, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                            zfd, zrd, nsw > 0, kk >= 0, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
                     st_f, st_r = stops_engaged(p, i, act, yt)
                     if not first:
                         ev[0] += prev_on_f and not on_f
