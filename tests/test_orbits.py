@@ -181,6 +181,27 @@ def test_halfcar_multipliers_converge_at_fourth_order_with_steps_cut_at_the_damp
     assert np.max(np.abs(plain - ref)) > 1e4 * errors[-1]
 
 
+def test_the_tangent_is_the_derivative_of_the_map_at_a_power_law_touchdown():
+    """The paper's 1.25 tyre law at 29.5 km/h on 42 mm humps, where each tyre leaves the road
+    once a period: the tangent (with the crossings' dependence on the state taken through the
+    discrete sub-steps) agrees with central differences of the map, and Newton needs 4 steps."""
+    from ridechaos.analysis._halfcar_orbits import HalfCarMap
+
+    road = rc.HumpField(h=0.042)
+    ds, _ = _halfcar_mu(29.5, 256, road=road)
+    assert ds["events"].values[0].tolist()[:2] == [1, 1] and int(ds["iterations"][0]) <= 4
+    hmap = HalfCarMap(road=road)
+    y, v = ds["point"].values[0], rc.kmh_to_ms(29.5)
+    m = hmap.evaluate_batch(y, [v])[1][0]
+    fd = np.empty((8, 8))
+    for j in range(8):
+        d = 1e-5 * max(1e-2, abs(y[j]))
+        e = np.zeros(8)
+        e[j] = d
+        fd[:, j] = (hmap.evaluate_batch(y + e, [v])[0][0] - hmap.evaluate_batch(y - e, [v])[0][0]) / (2 * d)
+    assert np.max(np.abs(fd - m)) < 1e-7 * np.max(np.abs(m))
+
+
 def test_bump_stop_engagements_are_switches_too():
     """Stops 5 mm from the static position engage on the 15 mm humps at 29.5 km/h (a kink in
     the suspension force: the stop's force starts from zero). With the steps cut there the
@@ -202,8 +223,9 @@ def test_bump_stop_engagements_are_switches_too():
 def test_a_damped_tyre_touching_down_is_crossed_by_its_saltation_matrix():
     """Unilateral tyres with a linear law and 300 N s/m of damping, at 29.5 km/h on 50 mm
     humps: each wheel leaves the road once a period, and where it lands the tyre force jumps
-    from 0 to ``-c e'``. Through the saltation matrix the tangent is the derivative of the map
-    (central differences agree) and the multipliers converge at 4th order."""
+    from 0 to ``-c e'``. The tangent takes the located crossing's dependence on the state (the
+    saltation matrix, in the limit of small steps): it is the derivative of the map (central
+    differences agree) and the multipliers converge at 4th order."""
     from ridechaos.analysis._halfcar_orbits import HalfCarMap
 
     veh = rc.Vehicle(n_f1=1.0, n_r1=1.0, k_f1=95800.0, k_r1=95800.0, c_f1=300.0, c_r1=300.0)

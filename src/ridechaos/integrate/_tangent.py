@@ -5,7 +5,8 @@ constant speed over the same road table as the constant-speed kernel, and carrie
 tangent matrix through the same RK4 stages (the variational equations of the discrete map), from
 the analytic Jacobian of the accelerations. Steps are cut where a switching function changes
 sign (damper direction, tyre contact, stop engagement), so every sub-step integrates a smooth
-field, and a damped tyre's touchdown is crossed through its saltation matrix. It also integrates
+field, and the tangent takes each located crossing's motion with the state (the saltation
+matrix, in the limit of small steps). It also integrates
 ``tr J`` (for the Liouville check) and counts the events of a period: damper direction switches,
 tyre lift-offs and stop engagements.
 """
@@ -218,6 +219,111 @@ def _substep(p, i, fast, act, y, tm, a, b, h, dsk, zf1, slope_f, zr1, slope_r, z
 
 
 @nb.njit(cache=True)
+def _road_rates(p, i, fast, y, zf, zfd, zr, zrd):
+    """``d(wheel acceleration)/d(road height)``, front and rear: the tyre's stiffness over the
+    wheel's mass, 0 for a unilateral tyre off the road."""
+    tc_f = p[L.T_F, i] - (y[4] - zf)
+    tc_r = p[L.T_R, i] - (y[6] - zr)
+    uni = p[L.UNILATERAL, i] > 0.0
+    raw_f = p[L.K_F1, i] * _spow_plain(tc_f, p[L.N_F1, i], fast, 1) - p[L.C_F1, i] * (y[5] - zfd)
+    raw_r = p[L.K_R1, i] * _spow_plain(tc_r, p[L.N_R1, i], fast, 1) - p[L.C_R1, i] * (y[7] - zrd)
+    on_f = (tc_f > 0.0 and raw_f > 0.0) if uni else True
+    on_r = (tc_r > 0.0 and raw_r > 0.0) if uni else True
+    kf = p[L.K_F1, i] * _dspow(tc_f, p[L.N_F1, i], fast, 1) * p[L.INV_MF, i] if on_f else 0.0
+    kr = p[L.K_R1, i] * _dspow(tc_r, p[L.N_R1, i], fast, 1) * p[L.INV_MR, i] if on_r else 0.0
+    return kf, kr
+
+
+@nb.njit(cache=True)
+def _substep_ends(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
+                  side_start, side_end, out_da, out_db, jr, ks, dd, ys, yn):  # fmt: skip
+    """How the end state of the sub-step ``a -> b`` (as :func:`_substep`, same one-sided
+    stages) moves with its two ends, the start state held: ``out_da = d y_end / d a``,
+    ``out_db = d y_end / d b`` (per unit fraction of the step), through the stages: the stage
+    times move with the ends (the road under the tyres with them), the stage offsets with the
+    length. ``ks`` (4, 8), ``dd`` (2, 4, 8), ``ys``, ``yn`` (8) are scratch."""
+    hs = (b - a) * h
+    eps = 1e-9 * hs
+    for s in range(4):
+        frac = a if s == 0 else (b if s == 3 else 0.5 * (a + b))
+        dt_a = 1.0 if s == 0 else (0.0 if s == 3 else 0.5)
+        dt_b = 1.0 - dt_a
+        coef = 0.0 if s == 0 else (hs if s == 3 else 0.5 * hs)
+        dcoef = 0.0 if s == 0 else (h if s == 3 else 0.5 * h)  # d coef / db = -d coef / da
+        for q in range(8):
+            ys[q] = y[q] + (coef * ks[s - 1, q] if s > 0 else 0.0)
+        zf = zf1 + slope_f * (frac * dsk)
+        zr = zr1 + slope_r * (frac * dsk)
+        side = eps if (s == 0 and side_start) else (-eps if (s == 3 and side_end) else 0.0)
+        acc = jacobian_rows(p, i, fast, act, ys, zf, zfd, zr, zrd, jr)[4]
+        if side != 0.0:  # on a switch: seen from the sub-step's own side, as in _stage_side
+            yn[0], yn[2], yn[4], yn[6] = ys[1], ys[3], ys[5], ys[7]
+            yn[1], yn[3], yn[5], yn[7] = acc[0], acc[1], acc[2], acc[3]
+            for q in range(8):
+                ys[q] = ys[q] + side * yn[q]
+            zf += side * zfd
+            zr += side * zrd
+            acc = jacobian_rows(p, i, fast, act, ys, zf, zfd, zr, zrd, jr)[4]
+        ks[s, 0], ks[s, 2], ks[s, 4], ks[s, 6] = ys[1], ys[3], ys[5], ys[7]
+        ks[s, 1], ks[s, 3], ks[s, 5], ks[s, 7] = acc[0], acc[1], acc[2], acc[3]
+        rf, rr = _road_rates(p, i, fast, ys, zf, zfd, zr, zrd)
+        for x in range(2):  # 0: d/da, 1: d/db
+            sg = -1.0 if x == 0 else 1.0
+            dtx = dt_a if x == 0 else dt_b
+            for q in range(8):  # d(stage point)/dx, kept in yn
+                yn[q] = (sg * dcoef * ks[s - 1, q] + coef * dd[x, s - 1, q]) if s > 0 else 0.0
+            for r in range(4):
+                dd[x, s, 2 * r] = yn[2 * r + 1]
+                acc_r = 0.0
+                for q in range(8):
+                    acc_r += jr[r, q] * yn[q]
+                dd[x, s, 2 * r + 1] = acc_r
+            dd[x, s, 5] += rf * slope_f * dsk * dtx
+            dd[x, s, 7] += rr * slope_r * dsk * dtx
+    h6 = hs / 6.0
+    for q in range(8):
+        sk = ks[0, q] + 2.0 * (ks[1, q] + ks[2, q]) + ks[3, q]
+        out_da[q] = -h / 6.0 * sk + h6 * (dd[0, 0, q] + 2.0 * (dd[0, 1, q] + dd[0, 2, q]) + dd[0, 3, q])
+        out_db[q] = h / 6.0 * sk + h6 * (dd[1, 0, q] + 2.0 * (dd[1, 1, q] + dd[1, 2, q]) + dd[1, 3, q])
+
+
+@nb.njit(cache=True)
+def _switch_gradient(p, i, fast, kk, y, zf, zfd, zr, zrd, rate_f, rate_r, gv):
+    """The gradient ``gv`` (8,) of switching function ``kk`` (:func:`switch_values`) in the
+    state, and its rate per unit fraction of the step through the road (``rate_f, rate_r``:
+    the road's rise over the step, front and rear), returned."""
+    for q in range(8):
+        gv[q] = 0.0
+    sth, cth = small_sin_cos(y[2])
+    l_f = p[L.L_F, i]
+    l_r = p[L.L_R, i]
+    if kk == 0:
+        gv[1], gv[2], gv[3], gv[5] = 1.0, l_f * sth * y[3], -l_f * cth, -1.0
+    elif kk == 1:
+        gv[1], gv[2], gv[3], gv[7] = 1.0, -l_r * sth * y[3], l_r * cth, -1.0
+    elif kk == 2:
+        gv[4] = -1.0
+        return rate_f
+    elif kk == 3:
+        kt = p[L.K_F1, i] * _dspow(p[L.T_F, i] - (y[4] - zf), p[L.N_F1, i], fast, 1)
+        gv[4], gv[5] = -kt, -p[L.C_F1, i]
+        return kt * rate_f
+    elif kk == 4:
+        gv[6] = -1.0
+        return rate_r
+    elif kk == 5:
+        kt = p[L.K_R1, i] * _dspow(p[L.T_R, i] - (y[6] - zr), p[L.N_R1, i], fast, 1)
+        gv[6], gv[7] = -kt, -p[L.C_R1, i]
+        return kt * rate_r
+    else:  # stops: +-(d - clearance), d_f = x_b - l_f sin(theta) - x_f, d_r = x_b + l_r sin - x_r
+        sgn = -1.0 if (kk == 6 or kk == 8) else 1.0
+        lever = -l_f * cth if kk < 8 else l_r * cth
+        gv[0], gv[2] = sgn, sgn * lever
+        gv[4 if kk < 8 else 6] = -sgn
+    return 0.0
+
+
+@nb.njit(cache=True)
 def stops_engaged(p, i, act, y):
     """Whether the front and the rear suspension are beyond a stop's clearance."""
     if not act:
@@ -346,18 +452,20 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
     """``n_per`` excitation periods of the RK4 map from ``y0`` at constant speeds ``v``
     (``p`` is ``(N_PARAM, M)``: parameter slot first, as in a kernel block), with
     its derivative: ``out_y`` (M, 8) the end state, ``out_m`` (M, 8, 8) ``d y_end / d y0``,
-    ``out_tr`` (M,) the RK4 quadrature of ``int tr J dt`` plus ``ln |det S|`` of the saltation
-    matrices, ``out_ev`` (M, 6) the events over the run (lift-offs front, rear; damper
+    ``out_tr`` (M,) the RK4 quadrature of ``int tr J dt`` (the flow's saltation factors are
+    1 for the half car's switches), ``out_ev`` (M, 6) the events over the run (lift-offs front, rear; damper
     direction switches front, rear; stop engagements front, rear), ``out_salt`` (M,) the
-    number of saltations applied, ``status`` (M,) 0 ok, 1 left the physical range. The road
+    number of touchdowns with a force jump, ``status`` (M,) 0 ok, 1 left the physical range. The road
     is the endless field in its periodic regime: period index ``n_base`` on, where both axles
     are on the humps.
 
     With ``split`` each step is cut at the located instants a switching function
     (:func:`switch_values`) changes sign, so every sub-step integrates a smooth field and the
-    map and its derivative keep RK4's order; where the field jumps (a damped unilateral tyre
-    touching down: its force jumps from 0 to ``-c e'``) the tangent is multiplied by the
-    saltation matrix. Without ``split`` this is the map of the constant-speed kernel, step for
+    map and its derivative keep RK4's order. A crossing's fraction moves with the state; the
+    tangent takes that through the discrete sub-steps (:func:`_substep_ends`), so it is the
+    derivative of the map that is integrated; where the field jumps (a damped unilateral tyre
+    touching down: its force jumps from 0 to ``-c e'``) this is what tends to the saltation
+    matrix. Without ``split`` this is the map of the constant-speed kernel, step for
     step."""
     m_total = v.shape[0]
     n_sub = frac.shape[0]
@@ -379,6 +487,9 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
         g0 = np.empty(N_SWITCH)
         g1 = np.empty(N_SWITCH)
         gw = np.empty(N_SWITCH)
+        da, db, gv, r_prev = np.empty(8), np.empty(8), np.empty(8), np.zeros(8)
+        ys2, yn2 = np.empty(8), np.empty(8)
+        jr2, ks2, dd2 = np.empty((4, 8)), np.empty((4, 8)), np.empty((2, 4, 8))
         tr = 0.0
         n_salt = 0
         ev = np.zeros(6, dtype=np.int64)
@@ -437,30 +548,49 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
                     prev_on_f, prev_on_r, prev_sf, prev_sr = on_f, on_r, ddf, ddr
                     prev_st_f, prev_st_r = st_f, st_r
                     tr += d_tr
+                    if nsw > 0 or kk >= 0:
+                        # the sub-step's ends are located crossings, which move with the
+                        # state: the tangent takes their derivative through the discrete
+                        # sub-steps (in the limit of small steps, the saltation matrix
+                        # I + (f+ - f-) grad(g)^T / (dg/dt); I where the field is continuous)
+                        _substep_ends(p, i, fast, act, y, a, c, h, dsk, zf1, slope_f, zr1,
+                                      slope_r, zfd, zrd, nsw > 0, kk >= 0, da, db, jr2, ks2, dd2,
+                                      ys2, yn2)  # fmt: skip
+                        if nsw > 0:  # it started at the previous crossing
+                            for q in range(8):
+                                for cc in range(8):
+                                    tt[q, cc] += da[q] * r_prev[cc]
+                        if kk >= 0:  # it ends at this one: g(y(c), c) = 0 fixes dc / dy0
+                            g_c = _switch_gradient(p, i, fast, kk, yt, zf1 + slope_f * (c * dsk),
+                                                   zfd, zr1 + slope_r * (c * dsk), zrd,
+                                                   slope_f * dsk, slope_r * dsk, gv)  # fmt: skip
+                            den = g_c
+                            for q in range(8):
+                                den += gv[q] * db[q]
+                            for cc in range(8):
+                                acc_c = 0.0
+                                for q in range(8):
+                                    acc_c += gv[q] * tt[q, cc]
+                                r_prev[cc] = -acc_c / den
+                            for q in range(8):
+                                for cc in range(8):
+                                    tt[q, cc] += db[q] * r_prev[cc]
                     for q in range(8):
                         y[q] = yt[q]
                         for cc in range(8):
                             tm[q, cc] = tt[q, cc]
                     if kk < 0:
                         break
-                    # the located crossing: a tyre's compression changing sign while its
-                    # unclipped force is positive makes the force jump by that force
+                    # a tyre's compression changing sign while its unclipped force is
+                    # positive: the force jumps by that force (counted; the tangent took it)
                     if kk == 2 or kk == 4:
-                        wheel = 4 if kk == 2 else 6
-                        rate = zfd if kk == 2 else zrd
                         switch_values(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
                                       zr1 + slope_r * (c * dsk), zrd, gw)  # fmt: skip
                         raw = gw[kk + 1]
                         before = (g0[kk] > 0.0) and (g0[kk + 1] > 0.0)
                         after = (not g0[kk] > 0.0) and (raw > 0.0)
                         jump = ((1.0 if after else 0.0) - (1.0 if before else 0.0)) * max(raw, 0.0)
-                        ed = y[wheel + 1] - rate
-                        if jump != 0.0 and ed != 0.0:
-                            # S = I + (f+ - f-) grad(g)^T / (dg/dt), g = T - (x_w - z):
-                            # only the wheel's acceleration jumps, so det S = 1
-                            fac = jump * (p[L.INV_MF, i] if kk == 2 else p[L.INV_MR, i]) / ed
-                            for cc in range(8):
-                                tm[wheel + 1, cc] += fac * tm[wheel, cc]
+                        if jump != 0.0:
                             n_salt += 1
                     # the rest of the step starts on the switch: its side's switching values
                     _rhs(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
