@@ -22,7 +22,9 @@ NUM = rc.Numerics(transient=3.0, periods=20)
 
 
 @settings(max_examples=15, deadline=None)
-@given(h=st.floats(0.0, 0.03), s1=st.floats(0.3, 1.0), s2=st.floats(0.1, 1.0),
+# no hump, or at least 1 um: a subnormal height such as 5e-324 m moves nothing a double can hold
+@given(h=st.one_of(st.just(0.0), st.floats(1e-6, 0.03)), s1=st.floats(0.3, 1.0),
+       s2=st.floats(0.1, 1.0),
        ramp=st.floats(0.05, 0.5), mass=st.floats(0.7, 1.4), k2=st.floats(0.7, 1.4),
        law=st.sampled_from(rc.FORCE_LAWS), n=st.sampled_from([16, 24, 64]),
        speeds=st.lists(st.floats(5.0, 30.0), min_size=1, max_size=5))  # fmt: skip
