@@ -74,8 +74,8 @@ def test_bad_shooting_arguments():
 
 def test_halfcar_jacobian_is_the_derivative_of_the_accelerations():
     from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.integrate._jacobian import jacobian_rows
     from ridechaos.integrate._reference import _rhs
-    from ridechaos.integrate._tangent import jacobian_rows
 
     rng = np.random.default_rng(3)
     for law in rc.FORCE_LAWS:
@@ -102,8 +102,8 @@ def test_halfcar_jacobian_includes_the_bump_and_rebound_stops():
     rebound stops: the analytic Jacobian still is the derivative (the stops' PCHIP slope enters
     the spring's stiffness); states stay 1 mm clear of a stop's engagement kink."""
     from ridechaos.integrate._api import _pack_vehicles
+    from ridechaos.integrate._jacobian import jacobian_rows
     from ridechaos.integrate._reference import _rhs
-    from ridechaos.integrate._tangent import jacobian_rows
 
     car = rc.vehicle_preset("passenger-car")
     p, fast, act = _pack_vehicles(car, 1, None)
@@ -160,6 +160,17 @@ def _halfcar_mu(speed_kmh, steps, vehicle=rc.Vehicle(), road=rc.HumpField(), spl
     return ds, np.sort_complex(ds["multipliers_re"].values[0] + 1j * ds["multipliers_im"].values[0])
 
 
+def _map_differences(hmap, y, v, rel):
+    """Central differences of the half car's map at ``y``, speed ``v``: the tangent's check."""
+    fd = np.empty((8, 8))
+    for j in range(8):
+        d = rel * max(1e-2, abs(y[j]))
+        e = np.zeros(8)
+        e[j] = d
+        fd[:, j] = (hmap.evaluate_batch(y + e, [v])[0][0] - hmap.evaluate_batch(y - e, [v])[0][0]) / (2 * d)
+    return fd
+
+
 def _order(steps, errors):
     return -np.polyfit(np.log(steps), np.log(errors), 1)[0]
 
@@ -193,12 +204,7 @@ def test_the_tangent_is_the_derivative_of_the_map_at_a_power_law_touchdown():
     hmap = HalfCarMap(road=road)
     y, v = ds["point"].values[0], rc.kmh_to_ms(29.5)
     m = hmap.evaluate_batch(y, [v])[1][0]
-    fd = np.empty((8, 8))
-    for j in range(8):
-        d = 1e-5 * max(1e-2, abs(y[j]))
-        e = np.zeros(8)
-        e[j] = d
-        fd[:, j] = (hmap.evaluate_batch(y + e, [v])[0][0] - hmap.evaluate_batch(y - e, [v])[0][0]) / (2 * d)
+    fd = _map_differences(hmap, y, v, 1e-5)
     assert np.max(np.abs(fd - m)) < 1e-7 * np.max(np.abs(m))
 
 
@@ -240,12 +246,7 @@ def test_a_damped_tyre_touching_down_is_crossed_by_its_saltation_matrix():
     hmap = HalfCarMap(veh, road, rc.Numerics(steps_per_period=256))
     y, v = runs[1][0]["point"].values[0], rc.kmh_to_ms(29.5)
     m = hmap.evaluate_batch(y, [v])[1][0]
-    fd = np.empty((8, 8))
-    for j in range(8):
-        d = 1e-6 * max(1e-2, abs(y[j]))
-        e = np.zeros(8)
-        e[j] = d
-        fd[:, j] = (hmap.evaluate_batch(y + e, [v])[0][0] - hmap.evaluate_batch(y - e, [v])[0][0]) / (2 * d)
+    fd = _map_differences(hmap, y, v, 1e-6)
     assert np.max(np.abs(fd - m)) < 1e-6 * np.max(np.abs(m))
 
 

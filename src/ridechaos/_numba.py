@@ -21,6 +21,7 @@ import numba as nb
 
 KERNEL_SOURCES = ("model/_layout.py", "model/_equations.py", "road/_pieces.py",
                   "integrate/_path.py", "integrate/_strobe.py", "integrate/_tangent.py",
+                  "integrate/_jacobian.py", "integrate/_switches.py",
                   "integrate/_reference.py")  # fmt: skip
 
 

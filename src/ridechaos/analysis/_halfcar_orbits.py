@@ -19,8 +19,8 @@ from ridechaos.analysis._orbits import (
     Orbit,
     _continue,
     sorted_multipliers,
-    switch_with,
 )
+from ridechaos.analysis._switching import switch_with
 from ridechaos.integrate import Numerics
 from ridechaos.integrate._api import _pack_vehicles, configuration, threads_for
 from ridechaos.integrate._tangent import orbit_kernel
