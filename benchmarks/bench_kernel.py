@@ -8,7 +8,7 @@ section is checked against ridechaos's. C: ``backends/halfcar.c`` (struct-of-arr
 vector width and at 512 bits; the compilers' vectorisation reports are printed.
 
 The machine's limits come from ``backends/peak.c``: the fused multiply-add rate (independent
-chains in 512-bit registers) and the square-root rate. An RK4 step of the half car is about
+chains in the widest registers the machine has) and the square-root rate. An RK4 step of the half car is about
 500 floating-point operations and 24 square roots per trajectory (counted in the C source); the
 kernel's share of each limit is printed.
 
@@ -84,9 +84,10 @@ def main() -> None:
             rows.append((label, t, common.agreement(sec, ref), vector_report(compiler, extra)))
     peak = others.build_c("gcc", ("-mprefer-vector-width=512",), source="peak.c")
     peak.fma_peak.restype = peak.sqrt_peak.restype = ctypes.c_double
+    lanes, chains = peak.fma_lanes(), peak.fma_chains()
     n = 20_000_000
     t_fma, _ = best_of(lambda: peak.fma_peak(ctypes.c_long(n)))
-    flops = 2 * 16 * 8 * n * threads / t_fma
+    flops = 2 * chains * lanes * n * threads / t_fma
     n_sq = 200_000
     t_sq, _ = best_of(lambda: peak.sqrt_peak(ctypes.c_long(n_sq)))
     sqrts = 512 * n_sq * threads / t_sq
@@ -95,7 +96,7 @@ def main() -> None:
           f"numba {numba.__version__}")
     print(f"workload : {w.speeds.size} speeds x (10 s + 100 periods) x 256 steps = "
           f"{steps:.3e} RK4 steps")
-    print(f"limits   : {flops / 1e9:.1f} GFLOP/s (FMA, 512-bit), {sqrts / 1e9:.2f} G sqrt/s; "
+    print(f"limits   : {flops / 1e9:.1f} GFLOP/s (FMA, {64 * lanes}-bit), {sqrts / 1e9:.2f} G sqrt/s; "
           f"a step's {FLOPS_PER_STEP} flops alone take {FLOPS_PER_STEP / flops * 1e9:.2f} ns, "
           f"its {SQRT_PER_STEP} square roots {SQRT_PER_STEP / sqrts * 1e9:.2f} ns")
     print(f"{'backend':40s} {'wall [s]':>9s} {'ns/step':>8s} {'x ridechaos':>11s} "

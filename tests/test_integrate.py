@@ -81,6 +81,22 @@ def test_batched_kernel_equals_single_runs_bit_for_bit(short):
         assert np.array_equal(batch["final_state"].values[i], single["final_state"].values[0])
 
 
+def test_several_transients_in_one_run_equal_separate_runs_bit_for_bit(short):
+    """One run recording after 0.5 s, 1 s and 2 s of transient gives, for each, exactly the
+    sections, exponents' stretches, final states and classes of a run with that transient
+    alone (sweeps of 37 speeds: more than one block of lanes, with shadows)."""
+    speeds = rc.kmh_to_ms(np.linspace(30.0, 100.0, 37))
+    shared = rc.analysis.constant_sweeps(speeds, (2.0, 0.5, 1.0), numerics=short, chunk=20)
+    for t, ds in zip((2.0, 0.5, 1.0), shared, strict=True):
+        alone = rc.analysis.constant_sweep(speeds, numerics=short.replace(transient=t))
+        for name in ("section", "log_stretch", "final_state", "status", "first_period",
+                     "section_time", "lle", "motion_class"):  # fmt: skip
+            assert np.array_equal(ds[name].values, alone[name].values), (t, name)
+        assert ds.attrs["configuration"] == alone.attrs["configuration"]
+    # the windows differ: the 0.5 s record starts 1.5 s of periods before the 2 s one
+    assert not np.array_equal(shared[0]["section"].values, shared[1]["section"].values)
+
+
 def test_batch_of_parameter_sets(short):
     from ridechaos.integrate import run_strobe
 

@@ -2,7 +2,8 @@
  * the same RK4 with the same per-period road table, stroboscopic samples out. A plain C
  * reference for the benchmark: struct-of-arrays lanes Y[8][W] of a block innermost, vectorised by
  * the compiler (check with gcc -fopt-info-vec or clang -Rpass=loop-vectorize), blocks over the
- * cores with OpenMP. Build: gcc -O3 -march=native -fno-math-errno -fopenmp -shared -fPIC. */
+ * cores with OpenMP. Build: gcc -O3 -march=native -fno-math-errno -fno-trapping-math -fopenmp
+ * -shared -fPIC. */
 #include <math.h>
 #include <stddef.h>
 

@@ -23,7 +23,11 @@ def run_ridechaos(w: Workload):
 
 
 # -- plain C ------------------------------------------------------------------------------------
-C_FLAGS = ["-O3", "-march=native", "-fno-math-errno", "-fopenmp", "-shared", "-fPIC"]
+# -fno-trapping-math: gcc keeps the lane loop scalar on AVX2 without it ("control flow in loop":
+# it will not compute both sides of a select that might raise a floating-point exception); the
+# results are the same bits, only the exception flags could differ
+C_FLAGS = ["-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-fopenmp",
+           "-shared", "-fPIC"]  # fmt: skip
 
 
 def build_c(compiler: str = "gcc", extra=(), source: str = "halfcar.c") -> ctypes.CDLL:

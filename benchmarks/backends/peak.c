@@ -3,21 +3,34 @@
  * (a vectorised loop over an array that stays in L1). Build as halfcar.c. */
 #include <math.h>
 
-typedef double v8 __attribute__((vector_size(64)));
+/* the widest vectors the build targets, and as many independent chains as keep the FMA units
+ * busy without spilling: 16 of the 32 zmm registers, 12 of the 16 ymm ones */
+#if defined(__AVX512F__)
+#define LANES 8
+#define CHAINS 16
+#else
+#define LANES 4
+#define CHAINS 12
+#endif
+typedef double vd __attribute__((vector_size(8 * LANES)));
 
-/* n rounds of 16 independent FMA chains of 8 doubles: 2 * 16 * 8 * n flops per thread */
+int fma_lanes(void) { return LANES; }
+int fma_chains(void) { return CHAINS; }
+
+/* n rounds of CHAINS independent FMA chains of LANES doubles: 2 * CHAINS * LANES * n flops
+ * per thread */
 double fma_peak(long n) {
     double total = 0.0;
 #pragma omp parallel reduction(+ : total)
     {
-        v8 acc[16], a, b;
-        for (int i = 0; i < 8; i++) { a[i] = 0.999999; b[i] = 1e-9; }
-        for (int k = 0; k < 16; k++)
-            for (int i = 0; i < 8; i++) acc[k][i] = k + i;
+        vd acc[CHAINS], a, b;
+        for (int i = 0; i < LANES; i++) { a[i] = 0.999999; b[i] = 1e-9; }
+        for (int k = 0; k < CHAINS; k++)
+            for (int i = 0; i < LANES; i++) acc[k][i] = k + i;
         for (long r = 0; r < n; r++)
-            for (int k = 0; k < 16; k++) acc[k] = acc[k] * a + b;
-        for (int k = 0; k < 16; k++)
-            for (int i = 0; i < 8; i++) total += acc[k][i];
+            for (int k = 0; k < CHAINS; k++) acc[k] = acc[k] * a + b;
+        for (int k = 0; k < CHAINS; k++)
+            for (int i = 0; i < LANES; i++) total += acc[k][i];
     }
     return total;
 }

@@ -14,7 +14,7 @@ __getattr__, __dir__, _names = lazy(__name__, {
     "Thresholds": _C, "CLASSES": _C, "classify_one": _C, "closed_curve": _C,
     "default_floor": _C, "lle_estimate": _C, "return_period": _C, "scaled_displacements": _C,
     "section_drift": _C, "section_scales": _C,
-    "classify_sweep": _B, "constant_sweep": _B, "pass_sweep": _B,
+    "classify_sweep": _B, "constant_sweep": _B, "constant_sweeps": _B, "pass_sweep": _B,
     "regions": _R, "merge_classes": _R,
     "power_spectrum": _S, "zero_one_test": _S, "harmonics": _S,
     "chaos_map": "ridechaos.analysis._maps",

@@ -19,7 +19,14 @@ from ridechaos.analysis._classify import (
     section_scales,
 )
 from ridechaos.analysis._names import MODES  # noqa: F401  (re-exported)
-from ridechaos.integrate import Numerics, configuration, run_strobe, simulate_pass, strobe_dataset
+from ridechaos.integrate import (
+    Numerics,
+    configuration,
+    run_strobe,
+    simulate_pass,
+    strobe_dataset,
+)
+from ridechaos.integrate._api import check_sweep_work, run_strobe_windows
 from ridechaos.model import Vehicle
 from ridechaos.road import HumpField
 from ridechaos.speed import PaperPass
@@ -94,22 +101,42 @@ def sweep_arrays(v, vehicle: Vehicle, road: HumpField, numerics: Numerics, mode:
     """``run_strobe``'s arrays with exponents over speeds ``v`` (m/s, in sweep order): in chunks
     from rest (``independent``) or one speed at a time, each from the final state of the
     previous (``up`` / ``down``; the first from ``y0``, default rest)."""
-    parts = []
     if mode == "independent":
-        for i in range(0, v.size, chunk):
-            parts.append(run_strobe(v[i : i + chunk], vehicle, road, numerics, lyapunov=True))
-            if progress:
-                progress(min(i + chunk, v.size), v.size)
-    else:
-        y0 = np.zeros(8) if y0 is None else np.asarray(y0, dtype=float)
-        for i, vi in enumerate(v):
-            part = run_strobe([vi], vehicle, road, numerics, y0=y0, lyapunov=True)
-            final = part[1][0]
-            y0 = final if np.all(np.isfinite(final)) else np.zeros(8)
-            parts.append(part)
-            if progress:
-                progress(i + 1, v.size)
+        return _independent_arrays(v, vehicle, road, numerics, (numerics.transient,), chunk,
+                                   progress)[0]  # fmt: skip
+    parts = []
+    y0 = np.zeros(8) if y0 is None else np.asarray(y0, dtype=float)
+    for i, vi in enumerate(v):
+        part = run_strobe([vi], vehicle, road, numerics, y0=y0, lyapunov=True)
+        final = part[1][0]
+        y0 = final if np.all(np.isfinite(final)) else np.zeros(8)
+        parts.append(part)
+        if progress:
+            progress(i + 1, v.size)
     return tuple(np.concatenate([p[k] for p in parts]) for k in range(5))
+
+
+def _independent_arrays(v, vehicle, road, numerics, transients, chunk, progress):
+    """One tuple of ``run_strobe`` arrays per transient, every speed from rest, in chunks (all
+    transients recorded in one run per chunk)."""
+    check_sweep_work(v, road, numerics.replace(transient=max(transients)), True,
+                     f"this sweep of {v.size} speed(s)")  # fmt: skip
+    parts = []
+    for i in range(0, v.size, chunk):
+        parts.append(run_strobe_windows(v[i : i + chunk], vehicle, road, numerics, transients,
+                                        lyapunov=True))  # fmt: skip
+        if progress:
+            progress(min(i + chunk, v.size), v.size)
+    return [tuple(np.concatenate([p[w][k] for p in parts]) for k in range(5))
+            for w in range(len(transients))]  # fmt: skip
+
+
+def _sweep_dataset(v, out, vehicle, road, numerics, mode, thresholds):
+    ds = strobe_dataset(v, out, vehicle, road, numerics, lyapunov=True)
+    ds.attrs["sweep_mode"] = mode
+    cfg = configuration(vehicle, road, numerics, None, lyapunov=True, sweep_mode=mode)
+    ds.attrs["configuration"] = json.dumps(cfg, sort_keys=True)
+    return classify_sweep(ds, vehicle, road, thresholds)
 
 
 def constant_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
@@ -133,11 +160,25 @@ def constant_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
     if mode != "independent":
         v = np.sort(v) if mode == "up" else np.sort(v)[::-1]
     out = sweep_arrays(v, vehicle, road, numerics, mode, chunk, progress)
-    ds = strobe_dataset(v, out, vehicle, road, numerics, lyapunov=True)
-    ds.attrs["sweep_mode"] = mode
-    cfg = configuration(vehicle, road, numerics, None, lyapunov=True, sweep_mode=mode)
-    ds.attrs["configuration"] = json.dumps(cfg, sort_keys=True)
-    return classify_sweep(ds, vehicle, road, thresholds)
+    return _sweep_dataset(v, out, vehicle, road, numerics, mode, thresholds)
+
+
+def constant_sweeps(speeds, transients, vehicle: Vehicle = Vehicle(),
+                    road: HumpField = HumpField(), numerics: Numerics = Numerics(),
+                    thresholds: Thresholds = Thresholds(), chunk: int = 512,
+                    progress=None) -> list:  # fmt: skip
+    """Independent sweeps (every speed from rest) for several transients (s) in one run.
+
+    Returns one dataset per transient, each the same as ``constant_sweep(speeds, vehicle,
+    road, numerics.replace(transient=t))`` (the trajectory from rest and its shadow are the
+    same up to the shorter transient's record, so one run to the end of the longest records
+    them all): the work of the longest sweep alone.
+    """
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    ts = [float(t) for t in transients]
+    outs = _independent_arrays(v, vehicle, road, numerics, ts, chunk, progress)
+    return [_sweep_dataset(v, out, vehicle, road, numerics.replace(transient=t), "independent",
+                           thresholds) for t, out in zip(ts, outs, strict=True)]  # fmt: skip
 
 
 def pass_sweep(direction: str, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),

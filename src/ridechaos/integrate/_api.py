@@ -150,6 +150,20 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
         With ``lyapunov``: log growth of a shadow's separation over the period ending at each
         sample (sum / time = largest Lyapunov exponent); NaN otherwise.
     """
+    return run_strobe_windows(speeds, vehicles, road, numerics, (numerics.transient,), y0,
+                              active, lyapunov)[0]  # fmt: skip
+
+
+def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics(),
+                       transients=(60.0,), y0=None, active: ActiveForces | None = None,
+                       lyapunov: bool = False) -> list:  # fmt: skip
+    """:func:`run_strobe` for several transients at once: one run per trajectory, to the end of
+    the longest, recording ``numerics.periods`` samples after each transient on the way.
+
+    Returns one tuple per transient, each exactly what ``run_strobe`` returns with
+    ``numerics.replace(transient=t)`` (the same steps and shadow renormalisations; the runs
+    share their common start). The work is that of the longest transient alone.
+    """
     v = np.array(np.atleast_1d(np.asarray(speeds, dtype=float)), order="C", copy=True)
     if v.ndim != 1 or v.size == 0:
         raise ValueError("speeds must be a non-empty 1-D array")
@@ -157,6 +171,9 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
         bad = v[~(np.isfinite(v) & (v > 0) & (v <= MAX_SPEED))][0]
         raise ValueError(f"speeds must be > 0 and at most {MAX_SPEED:.1f} m/s (1000 km/h), got "
                          f"{bad:g} m/s ({ms_to_kmh(bad):g} km/h)")  # fmt: skip
+    runs = [numerics.replace(transient=float(t)) for t in transients]
+    if not runs:
+        raise ValueError("need at least one transient")
     m = v.size
     p, fast, act = _pack_vehicles(vehicles, m, active)
     wheelbase = p[:, 4] + p[:, 5]
@@ -164,21 +181,24 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
         raise ValueError("all vehicles of one constant-speed batch must share the wheelbase")
     y = _check_y0(y0, m)
     lp = road.period
-    check_sweep_work(v, road, numerics, lyapunov, f"this run of {m} speed(s)")
-    n0 = np.array([numerics.first_period(lp / vi) for vi in v], dtype=np.int64)
+    longest = max(runs, key=lambda r: r.transient)
+    check_sweep_work(v, road, longest, lyapunov, f"this run of {m} speed(s)")
+    n0 = np.array([[r.first_period(lp / vi) for r in runs] for vi in v], dtype=np.int64)
     tab = road.strobe_table(numerics.steps_per_period, float(wheelbase[0]))
     nh = -1 if road.n_humps is None else int(road.n_humps)
-    section = np.full((m, numerics.periods, 8), np.nan)
-    final = np.full((m, 8), np.nan)
-    status = np.zeros(m, dtype=np.int8)
-    stretch = np.full((m, numerics.periods), np.nan)
+    k = len(runs)
+    section = np.full((k, m, numerics.periods, 8), np.nan)
+    final = np.full((k, m, 8), np.nan)
+    status = np.zeros((k, m), dtype=np.int8)
+    stretch = np.full((k, m, numerics.periods), np.nan)
     per_block = W // 2 if lyapunov else W
     with threads_for(-(-m // per_block)):
         strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
                       tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
                       bool(lyapunov), SHADOW_SCALE, SHADOW_D0, section, final, status,
                       stretch)  # fmt: skip
-    return section, final, status, n0, stretch
+    return [(section[w], final[w], status[w], np.ascontiguousarray(n0[:, w]), stretch[w])
+            for w in range(k)]  # fmt: skip
 
 
 def strobe_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),

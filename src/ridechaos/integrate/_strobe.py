@@ -73,7 +73,12 @@ def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
 @nb.njit(parallel=True, cache=True)
 def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0,
                   n_rec, lyap, scale, d0, section, final, status, stretch):  # fmt: skip
-    """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for ``n0 <= n < n0+n_rec``.
+    """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for
+    ``n0[i, w] <= n < n0[i, w] + n_rec`` in each of ``K`` windows ``w``.
+
+    Windows share the run: the trajectory (and its shadow) from ``y0`` is integrated once, to
+    the end of the latest window, and each window records its samples on the way, exactly what
+    a run with that window alone would record (same steps, same shadow renormalisations).
 
     With ``lyap``, every trajectory gets a shadow lane started ``d0`` away (in the norm scaled
     by ``scale``); after each period the separation's growth is logged and the shadow is put
@@ -87,23 +92,24 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     fast, act : exponents are exactly 1.25 / 1.5 (square roots); active forces are on.
     frac, zf, sf, zr, sr, foff, roff : road table of one period (``HumpField.strobe_table``).
     ds : road advance of one step (m).   nh : number of humps (-1: endless).
-    n0 : (M,) first recorded period per trajectory.   n_rec : samples to record.
+    n0 : (M, K) first recorded period per trajectory and window.   n_rec : samples per window.
     lyap : bool.   scale : (8,) norm scales.   d0 : shadow separation (scaled norm).
-    section : (M, n_rec, 8) out.   final : (M, 8) out, state at the last sample.
-    status : (M,) out, 0 ok, 1 diverged.
-    stretch : (M, n_rec) out with ``lyap``: log of the separation's growth over the period
+    section : (K, M, n_rec, 8) out.   final : (K, M, 8) out, state at each window's last sample.
+    status : (K, M) out, 0 ok, 1 diverged (by the window's last sample).
+    stretch : (K, M, n_rec) out with ``lyap``: log of the separation's growth over the period
         that ends at each sample.
     """
     m_total = v.shape[0]
     per_block = W // 2 if lyap else W
     n_blocks = (m_total + per_block - 1) // per_block
     n_sub = frac.shape[0]
+    n_win = n0.shape[1]
     for b in nb.prange(n_blocks):
         pb = np.empty((L.N_PARAM, W))
         y = np.empty((L.N_STATE, W))
         vv = np.empty(W)
         dtl = np.empty(W)
-        first = np.empty(W, dtype=np.int64)
+        first = np.empty((n_win, W), dtype=np.int64)
         alive = np.ones(W, dtype=np.bool_)
         n_last = 0
         # lanes [0, u) carry this block's u trajectories; with lyap, lane j + u shadows j; the
@@ -120,18 +126,21 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                     y[q, j] += d0 * scale[q] / math.sqrt(L.N_STATE)
             vv[j] = v[idx]
             dtl[j] = ds / v[idx]
-            first[j] = n0[idx]
-            n_last = max(n_last, n0[idx] + n_rec - 1)
+            for w in range(n_win):
+                first[w, j] = n0[idx, w]
+                n_last = max(n_last, n0[idx, w] + n_rec - 1)
         for n in range(n_last + 1):
-            for j in range(u):
-                idx = b * per_block + j
-                m = n - first[j]
-                if idx < m_total and 0 <= m < n_rec:
-                    for q in range(L.N_STATE):
-                        section[idx, m, q] = y[q, j] if alive[j] else np.nan
-                    if m == n_rec - 1:
+            for w in range(n_win):
+                for j in range(u):
+                    idx = b * per_block + j
+                    m = n - first[w, j]
+                    if idx < m_total and 0 <= m < n_rec:
                         for q in range(L.N_STATE):
-                            final[idx, q] = y[q, j] if alive[j] else np.nan
+                            section[w, idx, m, q] = y[q, j] if alive[j] else np.nan
+                        if m == n_rec - 1:
+                            for q in range(L.N_STATE):
+                                final[w, idx, q] = y[q, j] if alive[j] else np.nan
+                            status[w, idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
             if n == n_last:
                 break
             for k in range(n_sub):
@@ -167,10 +176,11 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                         dist += dq * dq
                     dist = math.sqrt(dist)
                     idx = b * per_block + j
-                    m = n + 1 - first[j]
-                    if idx < m_total and 0 <= m < n_rec:
-                        good = alive[j] and alive[js] and dist > 0.0
-                        stretch[idx, m] = math.log(dist / d0) if good else np.nan
+                    good = alive[j] and alive[js] and dist > 0.0
+                    for w in range(n_win):
+                        m = n + 1 - first[w, j]
+                        if idx < m_total and 0 <= m < n_rec:
+                            stretch[w, idx, m] = math.log(dist / d0) if good else np.nan
                     if dist > 0.0 and alive[js]:
                         f = d0 / dist
                         for q in range(L.N_STATE):
@@ -179,9 +189,6 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                         alive[js] = True
                         for q in range(L.N_STATE):
                             y[q, js] = y[q, j] + d0 * scale[q] / math.sqrt(L.N_STATE)
-        for j in range(u):
-            idx = b * per_block + j
-            status[idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
 
 
 @nb.njit(cache=True)

@@ -152,8 +152,12 @@ def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     pt_f = pu_f if uni else pt_f
     pt_r = pu_r if uni else pt_r
     # asymmetric dampers: c_2u in rebound (extension, D' > 0), c_2d in compression
-    c_f = p[L.C_F2U, j] if dd_f > 0.0 else p[L.C_F2D, j]
-    c_r = p[L.C_R2U, j] if dd_r > 0.0 else p[L.C_R2D, j]
+    # both rates loaded whatever the direction: a load inside the select would be conditional,
+    # and LLVM then keeps the lane loop scalar on AVX2 (no masked loads): 3x slower there
+    c_fu, c_fd = p[L.C_F2U, j], p[L.C_F2D, j]
+    c_ru, c_rd = p[L.C_R2U, j], p[L.C_R2D, j]
+    c_f = c_fu if dd_f > 0.0 else c_fd
+    c_r = c_ru if dd_r > 0.0 else c_rd
     f_f = fs_f + c_f * dd_f
     f_r = fs_r + c_r * dd_r
     if act:  # active forces and bump stops: the general path only

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ridechaos.analysis import constant_sweep, merge_classes, pass_sweep, regions
+from ridechaos.analysis import constant_sweep, constant_sweeps, merge_classes, pass_sweep, regions
 from ridechaos.analysis._bifurcation import quasi_static_sweep
 from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
 from ridechaos.integrate import Numerics, simulate_history
@@ -116,10 +116,15 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
 
     # -- constant speed --------------------------------------------------------------------
     grid = _grid(30.0, 100.0, settings.constant_step)
-    const = _sweep(grid, vehicle, road, numerics, "independent", progress,
-                   f"constant speed, {len(grid)} speeds")  # fmt: skip
-    const_short = _sweep(grid, vehicle, road, short, "independent", progress,
-                         f"constant speed, {settings.short_transient:g} s transient")  # fmt: skip
+    # both transients in one run per speed: the 5 s record lies on the way to the 60 s one
+    bar = _stage(progress, f"constant speed, {len(grid)} speeds, {numerics.transient:g} s and "
+                 f"{settings.short_transient:g} s transients", len(grid))  # fmt: skip
+    try:
+        const, const_short = constant_sweeps(kmh_to_ms(grid), (numerics.transient,
+                                             settings.short_transient), vehicle, road, numerics,
+                                             progress=bar)  # fmt: skip
+    finally:
+        bar.close()
     files.append(save_dataset(const, out / "constant.nc"))
     files.append(save_dataset(const_short, out / "constant_short_transient.nc"))
     files += save_figure(plot_bifurcation(const, figure_label="Fig. 8",
@@ -143,7 +148,11 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
     bar.close()
     # -- periodic orbits: the verdict without a transient ---------------------------------------
     bar = _stage(progress, f"periodic orbits at {len(grid)} speeds, and the branch", 2)
-    orbits = halfcar_orbits(kmh_to_ms(grid), vehicle, road, numerics)
+    # Newton starts from the 60 s sweep's final states (same phase, the section): any start
+    # that converges certifies the same fixed point, and these are already on hand
+    final = const["final_state"].values
+    guess = np.where(np.all(np.isfinite(final), axis=1)[:, None], final, 0.0)
+    orbits = halfcar_orbits(kmh_to_ms(grid), vehicle, road, numerics, y0=guess)
     bar(1, 2)
     try:
         branch = continue_halfcar("speed", kmh_to_ms(30.0), kmh_to_ms(100.0), vehicle, road,
@@ -222,9 +231,16 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
     sgrid = _grid(30.0, 100.0, settings.sensitivity_step)
     bar = _stage(progress, f"sensitivity, {len(variations)} readings x {len(sgrid)} speeds",
                  len(variations))  # fmt: skip
+    # the readings that differ only in the transient share one run (to the longest)
+    same = [i for i, (_, _, veh, rd, num) in enumerate(variations)
+            if veh == vehicle and rd == road
+            and num.replace(transient=numerics.transient) == numerics]  # fmt: skip
+    runs = constant_sweeps(kmh_to_ms(sgrid), [variations[i][4].transient for i in same],
+                           vehicle, road, numerics)  # fmt: skip
+    shared = dict(zip(same, runs, strict=True))
     sens = []
     for i, (setting, value, veh, rd, num) in enumerate(variations):
-        ds = constant_sweep(kmh_to_ms(sgrid), veh, rd, num)
+        ds = shared[i] if i in shared else constant_sweep(kmh_to_ms(sgrid), veh, rd, num)
         merged = merge_classes(ds["motion_class"].values)
         sens.append({"setting": setting, "value": value, "regions": _summary(ds),
                      "periodic_share": float(np.mean(np.array(merged) == "periodic")),
