@@ -97,7 +97,23 @@ def test_several_transients_in_one_run_equal_separate_runs_bit_for_bit(short):
     assert not np.array_equal(shared[0]["section"].values, shared[1]["section"].values)
 
 
-def test_batch_of_parameter_sets(short):
+def test_sequential_chains_in_lockstep_equal_separate_sweeps_bit_for_bit(short):
+    """The down and up quasi-static chains run as lanes of one kernel call per step give each
+    chain's own sweep exactly (each speed from its own chain's previous final state)."""
+    from ridechaos.analysis import constant_sweep, sequential_sweeps
+
+    speeds = rc.kmh_to_ms(np.array([30.0, 47.5, 61.0, 82.0, 100.0]))
+    both = sequential_sweeps(speeds, ("down", "up"), numerics=short)
+    for mode, ds in zip(("down", "up"), both, strict=True):
+        alone = constant_sweep(speeds, numerics=short, mode=mode)
+        for name in ("speed", "section", "log_stretch", "final_state", "status", "lle",
+                     "motion_class"):  # fmt: skip
+            assert np.array_equal(ds[name].values, alone[name].values), (mode, name)
+    # a chain carries its own state: the down chain's 61 km/h starts from its 82 km/h
+    assert not np.array_equal(both[0]["section"].values[2], both[1]["section"].values[2])
+
+
+
     from ridechaos.integrate import run_strobe
 
     vehicles = [rc.Vehicle(k_f2=k) for k in (30000.0, 36952.0, 45000.0)]

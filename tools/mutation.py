@@ -238,6 +238,10 @@ MUTANTS = [
            "                        m = n + 1 - first[w, j]",
            "                        m = n + 1 - first[0, j]",
            "several transients in one run: every window's exponents from the first window's periods"),
+    Mutant("M59", "analysis", "analysis/_bifurcation.py",
+           "        y0 = np.where(ok[:, None], part[1], 0.0)",
+           "        y0 = np.where(ok[:, None], part[1][::-1], 0.0)",
+           "sequential chains in lockstep: each chain continues from the other's state"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

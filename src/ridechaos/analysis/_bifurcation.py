@@ -116,6 +116,25 @@ def sweep_arrays(v, vehicle: Vehicle, road: HumpField, numerics: Numerics, mode:
     return tuple(np.concatenate([p[k] for p in parts]) for k in range(5))
 
 
+def _sequential_arrays(chains, vehicle, road, numerics, progress=None):
+    """``sweep_arrays`` in sweep order for several chains of speeds (m/s, equal lengths) in
+    lockstep: step ``i`` runs every chain's ``i``-th speed, each from its own chain's previous
+    final state, in one kernel call (lanes of one block: the chains cost about one)."""
+    k, n = len(chains), len(chains[0])
+    y0 = np.zeros((k, 8))
+    parts = []
+    for i in range(n):
+        vi = np.array([c[i] for c in chains])
+        part = run_strobe(vi, vehicle, road, numerics, y0=y0, lyapunov=True)
+        ok = np.all(np.isfinite(part[1]), axis=1)
+        y0 = np.where(ok[:, None], part[1], 0.0)
+        parts.append(part)
+        if progress:
+            progress(i + 1, n)
+    return [tuple(np.concatenate([p[q][c : c + 1] for p in parts]) for q in range(5))
+            for c in range(k)]  # fmt: skip
+
+
 def _independent_arrays(v, vehicle, road, numerics, transients, chunk, progress):
     """One tuple of ``run_strobe`` arrays per transient, every speed from rest, in chunks (all
     transients recorded in one run per chunk)."""
@@ -161,6 +180,22 @@ def constant_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
         v = np.sort(v) if mode == "up" else np.sort(v)[::-1]
     out = sweep_arrays(v, vehicle, road, numerics, mode, chunk, progress)
     return _sweep_dataset(v, out, vehicle, road, numerics, mode, thresholds)
+
+
+def sequential_sweeps(speeds, modes, vehicle: Vehicle = Vehicle(),
+                      road: HumpField = HumpField(), numerics: Numerics = Numerics(),
+                      thresholds: Thresholds = Thresholds(), progress=None) -> list:  # fmt: skip
+    """``constant_sweep(speeds, ..., mode=m)`` for each sequential mode ``m`` (``up``,
+    ``down``), the chains run in lockstep (one kernel call per step for all of them): one
+    dataset per mode, each the same as its own sweep, for about the time of one."""
+    v = np.sort(np.atleast_1d(np.asarray(speeds, dtype=float)))
+    for m in modes:
+        if m not in ("up", "down"):
+            raise ValueError(f"mode must be up or down, got {m!r}")
+    chains = [v if m == "up" else v[::-1] for m in modes]
+    outs = _sequential_arrays(chains, vehicle, road, numerics, progress)
+    return [_sweep_dataset(c, out, vehicle, road, numerics, m, thresholds)
+            for c, out, m in zip(chains, outs, modes, strict=True)]  # fmt: skip
 
 
 def constant_sweeps(speeds, transients, vehicle: Vehicle = Vehicle(),

@@ -14,7 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ridechaos.analysis import constant_sweep, constant_sweeps, merge_classes, pass_sweep, regions
+from ridechaos.analysis import (
+    constant_sweep,
+    constant_sweeps,
+    merge_classes,
+    pass_sweep,
+    regions,
+    sequential_sweeps,
+)
 from ridechaos.analysis._bifurcation import quasi_static_sweep
 from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
 from ridechaos.integrate import Numerics, simulate_history
@@ -66,15 +73,6 @@ class _NoProgress:
 
 def _stage(progress, label, total):
     return progress(label, total) if progress else _NoProgress()
-
-
-def _sweep(speeds_kmh, vehicle, road, numerics, mode, progress, label):
-    bar = _stage(progress, label, len(speeds_kmh))
-    try:
-        return constant_sweep(kmh_to_ms(np.asarray(speeds_kmh)), vehicle, road, numerics,
-                              mode=mode, progress=bar)  # fmt: skip
-    finally:
-        bar.close()
 
 
 def _region_rows(ds):
@@ -180,6 +178,15 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
 
     # -- variable speed: true passes and quasi-static sweeps ------------------------------------
     qs_grid = _grid(30.0, 100.0, settings.quasi_static_step)
+    # the two sequential short-transient readings run in lockstep (lanes of one kernel call)
+    bar = _stage(progress, f"quasi-static down and up, {settings.short_transient:g} s, "
+                 f"{len(qs_grid)} speeds", len(qs_grid))  # fmt: skip
+    try:
+        qs_shorts = dict(zip(("down", "up"), sequential_sweeps(
+            kmh_to_ms(qs_grid), ("down", "up"), vehicle, road, short, progress=bar),
+            strict=True))  # fmt: skip
+    finally:
+        bar.close()
     for name, mode in (("decelerate", "down"), ("accelerate", "up")):
         case = CASES[name]
         label = case["bifurcation_figure"]
@@ -200,8 +207,7 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
                      2 * len(qs_grid))  # fmt: skip
         qs = quasi_static_sweep(kmh_to_ms(qs_grid), vehicle, road, numerics, mode, progress=bar)
         bar.close()
-        qs_short = _sweep(qs_grid, vehicle, road, short, mode, progress,
-                          f"{name}: quasi-static {mode}, {settings.short_transient:g} s")
+        qs_short = qs_shorts[mode]
         files.append(save_dataset(qs, out / f"{name}_quasistatic.nc"))
         files.append(save_dataset(qs_short, out / f"{name}_quasistatic_short_transient.nc"))
         files += save_figure(plot_bifurcation(qs, figure_label=f"{label} (quasi-static)",
