@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ridechaos.cli import main
@@ -130,3 +131,31 @@ def test_ctrl_c_leaves_only_complete_files(tmp_path):
         assert not f.name.endswith(".tmp"), f
         if f.suffix == ".nc":
             assert load_dataset(f).sizes["speed"] == 500
+
+
+def test_kernels_compiled_ahead_are_the_ones_the_calls_use():
+    """The reproduction compiles the orbit and pass kernels in a thread without running them;
+    that is only worth it when the compiled signature is the one the real call dispatches to
+    (a call with other argument types would compile again)."""
+    import ridechaos as rc
+    from ridechaos.analysis import HalfCarMap, halfcar_orbits
+    from ridechaos.integrate._api import compile_pass_kernel
+    from ridechaos.integrate._path import pass_kernel
+    from ridechaos.integrate._tangent import orbit_kernel
+    from ridechaos.reproduce._study import _Background
+
+    short = rc.Numerics(transient=0.5, periods=2)
+    HalfCarMap(rc.Vehicle(), rc.HumpField(), short).compile()
+    before = set(orbit_kernel.signatures)
+    halfcar_orbits(rc.kmh_to_ms(np.array([40.0, 60.0])), numerics=short)
+    halfcar_orbits(rc.kmh_to_ms(np.array([50.0])), numerics=short)
+    assert set(orbit_kernel.signatures) == before
+    profile = rc.PaperPass("decelerate", v_from_kmh=40.0, v_to_kmh=39.0)
+    compile_pass_kernel(profile)
+    before = set(pass_kernel.signatures)
+    rc.simulate_pass(profile, numerics=short)
+    assert set(pass_kernel.signatures) == before
+    # a failure in the background is dropped: the kernel then compiles at its first call
+    bg = _Background(lambda: 1 / 0)
+    bg.start_on_first(lambda n, m: None)(1, 1)
+    bg.join()

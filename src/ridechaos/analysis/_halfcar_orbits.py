@@ -74,8 +74,8 @@ class HalfCarMap:
         out.tab = {k: (v * f if k in ("zf", "sf", "zr", "sr") else v) for k, v in self.tab.items()}
         return out
 
-    def evaluate_batch(self, y, speeds, vehicles=None):
-        """``(P^n(y), M, int tr J, events, status)`` for states ``y`` (M, 8) at ``speeds``."""
+    def _kernel_args(self, y, speeds, vehicles=None):
+        """The orbit kernel's arguments (inputs, then the output arrays) for states ``y``."""
         y = np.array(np.atleast_2d(y), dtype=float, order="C")
         v = np.array(np.atleast_1d(speeds), dtype=float, order="C")
         m = v.size
@@ -89,16 +89,26 @@ class HalfCarMap:
                                           self.active)  # fmt: skip
             p = np.ascontiguousarray(p.T)
         t = self.tab
-        out_y = np.empty((m, 8))
-        out_m = np.empty((m, 8, 8))
-        out_tr = np.empty(m)
-        out_ev = np.empty((m, len(EVENT_NAMES)), dtype=np.int64)
-        out_salt = np.empty(m, dtype=np.int64)
-        status = np.empty(m, dtype=np.int8)
-        with threads_for(m):  # waking the thread pool for one orbit costs 20x the orbit
-            orbit_kernel(y, v, p, fast, act, t["frac"], t["zf"], t["sf"], t["zr"], t["sr"],
-                         t["foff"], t["roff"], t["ds"], self.n_base, self.n, self.split, out_y,
-                         out_m, out_tr, out_ev, out_salt, status)  # fmt: skip
+        outs = (np.empty((m, 8)), np.empty((m, 8, 8)), np.empty(m),
+                np.empty((m, len(EVENT_NAMES)), dtype=np.int64), np.empty(m, dtype=np.int64),
+                np.empty(m, dtype=np.int8))  # fmt: skip
+        return (y, v, p, fast, act, t["frac"], t["zf"], t["sf"], t["zr"], t["sr"], t["foff"],
+                t["roff"], t["ds"], self.n_base, self.n, self.split, *outs)  # fmt: skip
+
+    def compile(self) -> None:
+        """Compile (or load from the cache) the orbit kernel for this map's argument types
+        without running it: a caller can do it in a thread while another kernel runs."""
+        import numba
+
+        args = self._kernel_args(np.zeros(8), [1.0])
+        orbit_kernel.compile(tuple(numba.typeof(a) for a in args))
+
+    def evaluate_batch(self, y, speeds, vehicles=None):
+        """``(P^n(y), M, int tr J, events, status)`` for states ``y`` (M, 8) at ``speeds``."""
+        args = self._kernel_args(y, speeds, vehicles)
+        with threads_for(args[1].size):  # waking the thread pool for one orbit costs 20x it
+            orbit_kernel(*args)
+        out_y, out_m, out_tr, out_ev, out_salt, status = args[-6:]
         self.last_saltations = out_salt
         return out_y, out_m, out_tr, out_ev, status
 

@@ -303,20 +303,8 @@ def _max_sections(profile, road):
     return max(n, 1)
 
 
-def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
-                  road: HumpField = HumpField(), numerics: Numerics = Numerics(), y0=None,
-                  active: ActiveForces | None = None) -> xr.Dataset:  # fmt: skip
-    """A variable-speed pass with the section taken each time the front axle reaches a hump.
-
-    The step is ``dt = L_p / (v_max N)``; steps are split at the road's corners (see
-    :mod:`ridechaos.integrate._path`). No transient is discarded: the pass is the experiment.
-
-    Returns
-    -------
-    xarray.Dataset
-        ``section`` (sample, variable), ``section_time`` and ``section_speed`` (m/s) and
-        ``section_speed_kmh`` (sample), ``final_state`` (variable); attribute ``status``.
-    """
+def _pass_args(profile, vehicle, road, numerics, y0=None, active=None) -> tuple:
+    """``pass_kernel``'s arguments for a pass (inputs, the output arrays, the flag)."""
     xb, cv, cs = _profile_arrays(profile)
     p, fast, act = _pack_vehicles(vehicle, 1, active)
     y = _check_y0(y0, 1)
@@ -331,10 +319,38 @@ def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
     final = np.full((1, 8), np.nan)
     status = np.zeros(1, dtype=np.int8)
     tol = 1e-9 * road.period / numerics.steps_per_period
+    return (y, p, fast, act, road.pack(), vehicle.wheelbase, float(road.start), xb, cv, cs,
+            profile.duration, dt, tol, sec_t, sec_v, sec_y, n_sec, final, status, 0)
+
+
+def compile_pass_kernel(profile, vehicle=Vehicle(), road=HumpField(), numerics=Numerics(),
+                        active=None) -> None:  # fmt: skip
+    """Compile (or load) the pass kernel for these arguments' types without running it."""
+    import numba
+
+    args = _pass_args(profile, vehicle, road, numerics, None, active)
+    pass_kernel.compile(tuple(numba.typeof(a) for a in args))
+
+
+def simulate_pass(profile: SpeedProfile, vehicle: Vehicle = Vehicle(),
+                  road: HumpField = HumpField(), numerics: Numerics = Numerics(), y0=None,
+                  active: ActiveForces | None = None) -> xr.Dataset:  # fmt: skip
+    """A variable-speed pass with the section taken each time the front axle reaches a hump.
+
+    The step is ``dt = L_p / (v_max N)``; steps are split at the road's corners (see
+    :mod:`ridechaos.integrate._path`). No transient is discarded: the pass is the experiment.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``section`` (sample, variable), ``section_time`` and ``section_speed`` (m/s) and
+        ``section_speed_kmh`` (sample), ``final_state`` (variable); attribute ``status``.
+    """
+    args = _pass_args(profile, vehicle, road, numerics, y0, active)
     with threads_for(1):
-        pass_kernel(y, p, fast, act, road.pack(), vehicle.wheelbase, float(road.start), xb,
-                    cv, cs, profile.duration, dt, tol, sec_t, sec_v, sec_y, n_sec, final,
-                    status, 0)  # fmt: skip
+        pass_kernel(*args)
+    dt = args[11]
+    sec_t, sec_v, sec_y, n_sec, final, status = args[13:19]
     n = int(n_sec[0])
     cfg = configuration(vehicle, road, numerics, active, profile=profile.to_dict())
     attrs = _attrs(cfg, "variable-speed pass")

@@ -70,7 +70,7 @@ def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
             zr1, zr1 + slope_r * (0.5 * dsk), zr1 + slope_r * dsk)  # fmt: skip
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(parallel=True, cache=True, nogil=True)
 def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0,
                   n_rec, lyap, scale, d0, section, final, status, stretch):  # fmt: skip
     """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for

@@ -23,7 +23,7 @@ from ridechaos.analysis import (
     sequential_sweeps,
 )
 from ridechaos.analysis._bifurcation import quasi_static_sweep
-from ridechaos.analysis._halfcar_orbits import continue_halfcar, halfcar_orbits
+from ridechaos.analysis._halfcar_orbits import HalfCarMap, continue_halfcar, halfcar_orbits
 from ridechaos.integrate import Numerics, simulate_history
 from ridechaos.io import save_dataset
 from ridechaos.io._files import atomic_path, write_text
@@ -75,6 +75,56 @@ def _stage(progress, label, total):
     return progress(label, total) if progress else _NoProgress()
 
 
+def _compile_ahead(vehicle, road, numerics):
+    """Compile (or load) the kernels the run needs after its first sweep: the orbit kernel
+    without running it, and the one-trajectory kernels (time history, Lyapunov spectrum, the
+    classifier's linearisation) on a few periods; none of these uses the thread pool."""
+    from ridechaos.analysis import default_floor, halfcar_spectrum
+    from ridechaos.integrate import simulate_history
+    from ridechaos.integrate._api import compile_pass_kernel
+
+    HalfCarMap(vehicle, road, numerics).compile()
+    tiny = numerics.replace(transient=0.0, periods=2)
+    v = kmh_to_ms(50.0)
+    halfcar_spectrum(v, vehicle, road, tiny)
+    simulate_history(v, vehicle, road, tiny, decimate=max(1, numerics.steps_per_period // 32))
+    default_floor(vehicle)
+    compile_pass_kernel(PaperPass("decelerate"), vehicle, road, numerics)
+
+
+class _Background:
+    """Run ``work`` (compiling a kernel the run needs later) in a thread, started at the first
+    progress report of a sweep: by then the sweep's own kernel is loaded, and it runs without
+    the interpreter lock, so a first run compiles on the core that Python would leave idle.
+    Failures are dropped (the kernel is then compiled at its first call, as without this)."""
+
+    def __init__(self, work):
+        self._work = work
+        self._thread = None
+
+    def _run(self):
+        try:
+            self._work()
+        except Exception:  # noqa: BLE001 - an optimisation only
+            pass
+
+    def start_on_first(self, progress):
+        def update(n_done, n_total):
+            if self._thread is None:
+                import threading
+
+                self._thread = threading.Thread(target=self._run, name="ridechaos-compile",
+                                                daemon=True)  # fmt: skip
+                self._thread.start()
+            progress(n_done, n_total)
+
+        return update
+
+    def join(self):
+        if self._thread is not None:
+            self._thread.join()
+
+
 def _region_rows(ds):
     return regions(ds["speed_kmh"].values, merge_classes(ds["motion_class"].values))
 
@@ -117,10 +167,11 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
     # both transients in one run per speed: the 5 s record lies on the way to the 60 s one
     bar = _stage(progress, f"constant speed, {len(grid)} speeds, {numerics.transient:g} s and "
                  f"{settings.short_transient:g} s transients", len(grid))  # fmt: skip
+    compiling = _Background(lambda: _compile_ahead(vehicle, road, numerics))
     try:
         const, const_short = constant_sweeps(kmh_to_ms(grid), (numerics.transient,
                                              settings.short_transient), vehicle, road, numerics,
-                                             progress=bar)  # fmt: skip
+                                             progress=compiling.start_on_first(bar))  # fmt: skip
     finally:
         bar.close()
     files.append(save_dataset(const, out / "constant.nc"))
@@ -150,6 +201,7 @@ def run_study(out: Path, settings: StudySettings, vehicle: Vehicle = Vehicle(),
     # that converges certifies the same fixed point, and these are already on hand
     final = const["final_state"].values
     guess = np.where(np.all(np.isfinite(final), axis=1)[:, None], final, 0.0)
+    compiling.join()
     orbits = halfcar_orbits(kmh_to_ms(grid), vehicle, road, numerics, y0=guess)
     bar(1, 2)
     try:
