@@ -149,3 +149,18 @@ def test_continuation_sweep_runs_in_order(short):
     down = an.constant_sweep(speeds, numerics=short, mode="down")
     assert np.all(np.diff(down["speed"].values) < 0)
     assert set(down["motion_class"].values) <= set(an.CLASSES) | {"period-1", "period-2"}
+
+
+def test_halfcar_spectrum_on_a_periodic_orbit_is_its_floquet_exponents():
+    """At 54.2 km/h the car rides a stable period-1 orbit: its eight Lyapunov exponents are the
+    orbit's Floquet exponents ln|mu| / T, four complex pairs (a pair's two finite-record
+    exponents straddle their common real part), and they sum to ln|det M| / T."""
+    import ridechaos as rc
+    from ridechaos.analysis import halfcar_orbit, halfcar_spectrum
+
+    v = rc.kmh_to_ms(54.2)
+    lam = np.sort(np.asarray(halfcar_spectrum(v)[0]))
+    floquet = np.sort(np.asarray(halfcar_orbit(v).floquet_exponents))
+    pairs = lam.reshape(4, 2).mean(axis=1)
+    assert np.allclose(pairs, floquet.reshape(4, 2).mean(axis=1), rtol=2e-3)
+    assert lam.sum() == pytest.approx(floquet.sum(), rel=1e-3)

@@ -216,6 +216,9 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
         vv[j] = v
         dtl[j] = ds / v
     d = np.empty((L.N_STATE, L.N_STATE))
+    # the 9 lanes in use are advanced as 16: with 9, LLVM's vector loop (4 lanes, interleaved)
+    # never starts and all 9 run scalar; lanes 9-15 are copies of the trajectory, never read
+    nl = 16
     for n in range(n0 + n_rec - 1):
         for k in range(n_sub):
             fk = frac[k]
@@ -223,10 +226,10 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
                 k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh)  # fmt: skip
             if fast and not act:
                 _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
-                               zf1, zf2, zf4, zr1, zr2, zr4, L.N_STATE + 1)  # fmt: skip
+                               zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
             else:
                 _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
-                               zf1, zf2, zf4, zr1, zr2, zr4, L.N_STATE + 1)  # fmt: skip
+                               zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
         for j in range(L.N_STATE + 1):
             if out_of_range(pb, j, y[0, j], y[2, j], y[4, j], y[6, j]):
                 return STATUS_DIVERGED
