@@ -242,7 +242,7 @@ MUTANTS = [
            "        y0 = np.where(ok[:, None], part[1], 0.0)",
            "        y0 = np.where(ok[:, None], part[1][::-1], 0.0)",
            "sequential chains in lockstep: each chain continues from the other's state"),
-    Mutant("M60", "analysis", "integrate/_strobe.py", "    nl = 16\n", "    nl = 8\n",
+    Mutant("M60", "analysis", "integrate/_strobe.py", "    nl = SPECTRUM_LANES\n", "    nl = 8\n",
            "Lyapunov spectrum: the last shadow lane is never advanced"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),

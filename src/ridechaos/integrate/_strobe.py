@@ -19,6 +19,14 @@ from ridechaos.model import _layout as L
 from ridechaos.model._equations import out_of_range, rk4_step
 
 W = 32  # lanes per block
+# The lane loop's vector body takes 4 doubles (ymm) per step here; lanes past a multiple of it
+# run in its scalar remainder, each about as costly as a whole vector step, so the kernels
+# advance whole steps (the lanes past those in use are copies, never read). Measured on the
+# two-core AMD EPYC (AVX2): two quasi-static chains (4 lanes) 4.6 s as 4, 8.4 s as 8; the
+# spectrum's 9 lanes 0.33 s as 9, 0.43 s as 12, 0.18 s as 16 (its loop is built with two
+# interleaved vectors: 8 lanes a step).
+VECTOR_LANES = 4
+SPECTRUM_LANES = 16
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1
@@ -116,6 +124,8 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
         # lanes past those are not advanced (one speed costs two lanes, not a block of W)
         u = min(per_block, m_total - b * per_block)
         nl = 2 * u if lyap else u
+        # advance whole vector steps (see VECTOR_LANES)
+        n_adv = -(-nl // VECTOR_LANES) * VECTOR_LANES
         for j in range(W):
             idx = b * per_block + (j % u if j < nl else u - 1)
             for q in range(L.N_PARAM):
@@ -158,10 +168,10 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                 zr4 = zr1 + slope_r * dsk
                 if fast and not act:  # the common case, with constant flags: vectorises
                     _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
-                                   zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
+                                   zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
                 else:
                     _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
-                                   zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
+                                   zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
             for j in range(nl):
                 if alive[j] and out_of_range(pb, j, y[0, j], y[2, j], y[4, j], y[6, j]):
                     alive[j] = False
@@ -216,9 +226,8 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
         vv[j] = v
         dtl[j] = ds / v
     d = np.empty((L.N_STATE, L.N_STATE))
-    # the 9 lanes in use are advanced as 16: with 9, LLVM's vector loop (4 lanes, interleaved)
-    # never starts and all 9 run scalar; lanes 9-15 are copies of the trajectory, never read
-    nl = 16
+    # the 9 lanes in use are advanced as SPECTRUM_LANES (see VECTOR_LANES)
+    nl = SPECTRUM_LANES
     for n in range(n0 + n_rec - 1):
         for k in range(n_sub):
             fk = frac[k]
