@@ -28,6 +28,39 @@ def _shade(ax, speeds_kmh, classes):
                    lw=0, zorder=0)  # fmt: skip
 
 
+SAVE_DPI = 130  # the resolution figures are written at (``save_figure``)
+
+
+def _points_as_pixels(fig, ax, speed, values):
+    """Every (speed, sample) point of a sweep as a dark pixel: the points are counted into
+    one bin per pixel of the axes and drawn as one image (7,001 speeds x 300 samples is 2.1
+    million points; drawn as markers they took most of a figure's writing time, and the SVG
+    carried them all)."""
+    x = np.repeat(speed, values.shape[1])
+    y = values.ravel()
+    ok = np.isfinite(x) & np.isfinite(y)
+    if not np.any(ok):
+        return
+    x, y = x[ok], y[ok]
+    x0, x1 = float(np.min(x)), float(np.max(x))
+    y0, y1 = float(np.min(y)), float(np.max(y))
+    # the margins matplotlib's autoscaling would give (5 %), and a flat section some height
+    dx = (x1 - x0) * 0.05 or 0.5
+    dy = (y1 - y0) * 0.05 or max(abs(y0) * 0.05, 1e-3)
+    xlim, ylim = (x0 - dx, x1 + dx), (y0 - dy, y1 + dy)
+    box = ax.get_position()
+    w, h = fig.get_size_inches()
+    nx = max(1, int(round(box.width * w * SAVE_DPI)))
+    ny = max(1, int(round(box.height * h * SAVE_DPI)))
+    counts, _, _ = np.histogram2d(x, y, bins=(nx, ny), range=(xlim, ylim))
+    rgba = np.zeros((ny, nx, 4))
+    rgba[..., 3] = 1.0 - 0.4 ** counts.T  # n black markers of alpha 0.6 on one pixel
+    ax.imshow(rgba, origin="lower", extent=(*xlim, *ylim), aspect="auto",
+              interpolation="nearest", zorder=2)  # fmt: skip
+    ax.set_xlim(xlim)
+    ax.set_ylim(ylim)
+
+
 def plot_bifurcation(ds, title: str | None = None, figure_label: str | None = None):
     """The 2 x 2 bifurcation diagram of a sweep, with the exponent panel when the sweep has one.
 
@@ -51,8 +84,7 @@ def plot_bifurcation(ds, title: str | None = None, figure_label: str | None = No
         if is_pass:
             ax.plot(speed, values, ".", ms=2.5, color="k", rasterized=True)
         else:
-            xs = np.repeat(speed[:, None], values.shape[1], axis=1)
-            ax.plot(xs.ravel(), values.ravel(), ",", color="k", alpha=0.6, rasterized=True)
+            _points_as_pixels(fig, ax, speed, values)
         if classes is not None:
             _shade(ax, speed, classes)
         ax.set_ylabel(label)
