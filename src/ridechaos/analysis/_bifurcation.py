@@ -104,24 +104,17 @@ def sweep_arrays(v, vehicle: Vehicle, road: HumpField, numerics: Numerics, mode:
     if mode == "independent":
         return _independent_arrays(v, vehicle, road, numerics, (numerics.transient,), chunk,
                                    progress)[0]  # fmt: skip
-    parts = []
-    y0 = np.zeros(8) if y0 is None else np.asarray(y0, dtype=float)
-    for i, vi in enumerate(v):
-        part = run_strobe([vi], vehicle, road, numerics, y0=y0, lyapunov=True)
-        final = part[1][0]
-        y0 = final if np.all(np.isfinite(final)) else np.zeros(8)
-        parts.append(part)
-        if progress:
-            progress(i + 1, v.size)
-    return tuple(np.concatenate([p[k] for p in parts]) for k in range(5))
+    start = None if y0 is None else np.asarray(y0, dtype=float)[None]
+    return _sequential_arrays([v], vehicle, road, numerics, progress, start)[0]
 
 
-def _sequential_arrays(chains, vehicle, road, numerics, progress=None):
+def _sequential_arrays(chains, vehicle, road, numerics, progress=None, y0=None):
     """``sweep_arrays`` in sweep order for several chains of speeds (m/s, equal lengths) in
     lockstep: step ``i`` runs every chain's ``i``-th speed, each from its own chain's previous
-    final state, in one kernel call (lanes of one block: the chains cost about one)."""
+    final state (the first from ``y0[c]``, default rest; a diverged one restarts from rest),
+    in one kernel call (lanes of one block: the chains cost about one)."""
     k, n = len(chains), len(chains[0])
-    y0 = np.zeros((k, 8))
+    y0 = np.zeros((k, 8)) if y0 is None else np.array(y0, dtype=float).reshape(k, 8)
     parts = []
     for i in range(n):
         vi = np.array([c[i] for c in chains])

@@ -11,7 +11,7 @@ import numpy as np
 
 from ridechaos._numba import nb
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import forces, small_sin_cos, stop_stiffness
+from ridechaos.model._equations import _spow, forces, small_sin_cos, stop_stiffness
 
 
 @nb.njit(forceinline=True, cache=True)
@@ -25,18 +25,6 @@ def _dspow(x, n, fast, fast_n):
     if n == 1.0:
         return 1.0
     return n * ax ** (n - 1.0)
-
-
-@nb.njit(forceinline=True, cache=True)
-def _spow_plain(x, n, fast, fast_n):
-    ax = abs(x)
-    if fast:
-        if fast_n == 2:
-            return x * math.sqrt(ax)
-        return x * math.sqrt(math.sqrt(ax))
-    if n == 1.0:
-        return x
-    return math.copysign(ax**n, x)
 
 
 @nb.njit(cache=True)
@@ -78,8 +66,8 @@ def jacobian_rows(p, j, fast, act, y, zf, zfd, zr, zrd, jr):
            (f_f + pt_f) * p[L.INV_MF, j] - g, (f_r + pt_r) * p[L.INV_MR, j] - g)  # fmt: skip
     # a unilateral tyre off the road (or being pulled) carries no load and has no stiffness
     uni = p[L.UNILATERAL, j] > 0.0
-    raw_f = p[L.K_F1, j] * _spow_plain(tc_f, p[L.N_F1, j], fast, 1) - p[L.C_F1, j] * ed_f
-    raw_r = p[L.K_R1, j] * _spow_plain(tc_r, p[L.N_R1, j], fast, 1) - p[L.C_R1, j] * ed_r
+    raw_f = p[L.K_F1, j] * _spow(tc_f, p[L.N_F1, j], fast, 1) - p[L.C_F1, j] * ed_f
+    raw_r = p[L.K_R1, j] * _spow(tc_r, p[L.N_R1, j], fast, 1) - p[L.C_R1, j] * ed_r
     on_f = (tc_f > 0.0 and raw_f > 0.0) if uni else True
     on_r = (tc_r > 0.0 and raw_r > 0.0) if uni else True
     kt_f = p[L.K_F1, j] * _dspow(tc_f, p[L.N_F1, j], fast, 1) if on_f else 0.0

@@ -7,9 +7,9 @@ located crossing's motion with the state (the discrete form of the saltation mat
 """
 
 from ridechaos._numba import nb
-from ridechaos.integrate._jacobian import _dspow, _spow_plain, jacobian_rows
+from ridechaos.integrate._jacobian import _dspow, jacobian_rows
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import accelerations, small_sin_cos
+from ridechaos.model._equations import _spow, accelerations, small_sin_cos
 
 
 @nb.njit(forceinline=True, cache=True)
@@ -29,8 +29,8 @@ def _road_rates(p, i, fast, y, zf, zfd, zr, zrd):
     tc_f = p[L.T_F, i] - (y[4] - zf)
     tc_r = p[L.T_R, i] - (y[6] - zr)
     uni = p[L.UNILATERAL, i] > 0.0
-    raw_f = p[L.K_F1, i] * _spow_plain(tc_f, p[L.N_F1, i], fast, 1) - p[L.C_F1, i] * (y[5] - zfd)
-    raw_r = p[L.K_R1, i] * _spow_plain(tc_r, p[L.N_R1, i], fast, 1) - p[L.C_R1, i] * (y[7] - zrd)
+    raw_f = p[L.K_F1, i] * _spow(tc_f, p[L.N_F1, i], fast, 1) - p[L.C_F1, i] * (y[5] - zfd)
+    raw_r = p[L.K_R1, i] * _spow(tc_r, p[L.N_R1, i], fast, 1) - p[L.C_R1, i] * (y[7] - zrd)
     on_f = (tc_f > 0.0 and raw_f > 0.0) if uni else True
     on_r = (tc_r > 0.0 and raw_r > 0.0) if uni else True
     kf = p[L.K_F1, i] * _dspow(tc_f, p[L.N_F1, i], fast, 1) * p[L.INV_MF, i] if on_f else 0.0
@@ -161,9 +161,9 @@ def switch_values(p, i, fast, act, y, zf, zfd, zr, zrd, g):
         tc_f = p[L.T_F, i] - (y[4] - zf)
         tc_r = p[L.T_R, i] - (y[6] - zr)
         g[2] = tc_f
-        g[3] = p[L.K_F1, i] * _spow_plain(tc_f, p[L.N_F1, i], fast, 1) - p[L.C_F1, i] * (y[5] - zfd)
+        g[3] = p[L.K_F1, i] * _spow(tc_f, p[L.N_F1, i], fast, 1) - p[L.C_F1, i] * (y[5] - zfd)
         g[4] = tc_r
-        g[5] = p[L.K_R1, i] * _spow_plain(tc_r, p[L.N_R1, i], fast, 1) - p[L.C_R1, i] * (y[7] - zrd)
+        g[5] = p[L.K_R1, i] * _spow(tc_r, p[L.N_R1, i], fast, 1) - p[L.C_R1, i] * (y[7] - zrd)
     else:
         g[2] = g[3] = g[4] = g[5] = 1.0
     if act:
