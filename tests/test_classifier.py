@@ -148,8 +148,11 @@ def test_advice_refuses_each_limit():
 
 def test_exponents_extend_their_record_until_they_have_converged():
     """On the periodic orbit the extended exponent is the Floquet exponent; on the chaotic set
-    at 90 mm / 29.5 km/h the 300-period estimate is not yet converged and the extended record
-    says so, its exponent positive and within a tenth of itself."""
+    at 90 mm / 29.5 km/h the 300-period estimate is not yet converged, the record extends itself
+    and the exponent stays positive beyond its uncertainty. Whether a given cap suffices is a
+    statistic of one chaotic trajectory (its last bits change with the build: 19,200 periods
+    suffice without fused multiply-adds and fall just short with them), so the test asks for
+    convergence under a cap of 76,800 periods, where the uncertainty is a third of the bound."""
     import ridechaos as rc
     from ridechaos.analysis import extended_exponents, halfcar_orbit
 
@@ -159,10 +162,16 @@ def test_exponents_extend_their_record_until_they_have_converged():
     floquet = float(np.max(halfcar_orbit(v).floquet_exponents))
     assert e["lle"][0] == pytest.approx(floquet, abs=e["uncertainty"][0])
     road = rc.HumpField(h=0.09)
-    c = extended_exponents([rc.kmh_to_ms(29.5)], rc.Vehicle(), road, rc.Numerics())
+    chaotic = [rc.kmh_to_ms(29.5)]
+    c = extended_exponents(chaotic, rc.Vehicle(), road, rc.Numerics())
     assert c["periods"][0] > 300  # 300 periods were not enough
-    assert c["converged"][0] and c["lle"][0] > 0
-    assert c["uncertainty"][0] < 0.1 * c["lle"][0]
+    assert c["lle"][0] > c["uncertainty"][0] > 0  # positive beyond its uncertainty
+    # converged means within a tenth of itself; not converged means the cap was reached
+    assert (c["uncertainty"][0] < 0.1 * c["lle"][0]) == c["converged"][0]
+    assert c["converged"][0] or c["periods"][0] == 19200
+    long = extended_exponents(chaotic, rc.Vehicle(), road, rc.Numerics(), max_periods=76800)
+    assert long["converged"][0] and long["lle"][0] > 0
+    assert long["uncertainty"][0] < 0.1 * long["lle"][0]
     capped = extended_exponents([rc.kmh_to_ms(29.5)], rc.Vehicle(), road, rc.Numerics(),
                                 rel=1e-6, max_periods=1200)  # fmt: skip
     assert not capped["converged"][0] and capped["periods"][0] == 1200

@@ -244,6 +244,9 @@ MUTANTS = [
            "sequential chains in lockstep: each chain continues from the other's state"),
     Mutant("M60", "analysis", "integrate/_strobe.py", "    nl = SPECTRUM_LANES\n", "    nl = 8\n",
            "Lyapunov spectrum: the last shadow lane is never advanced"),
+    Mutant("M61", "integrate", "integrate/_strobe.py",
+           "    return i // 2 if i % 2 == 0 else n - 1 - i // 2\n", "    return i // 2\n",
+           "constant-speed kernel: blocks paired wrong, some run twice and some never"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -19,6 +19,14 @@ from pathlib import Path
 
 import numba as nb
 
+# The kernels let LLVM fuse a multiply and an add into one fused multiply-add (one rounding
+# instead of two), as C compilers do by default; nothing else of fast math (no reassociation,
+# no approximate functions, NaN and infinity kept). Fusing makes the paper's sweep 1.4x faster
+# on an AVX-512 machine and 1.3x on AVX2 (``docs/performance.md``). The last bits of a state
+# then differ from an unfused build, so a chaotic trajectory follows another path of the same
+# attractor after some periods; periodic results agree to about 1e-14.
+CONTRACT = {"contract"}
+
 KERNEL_SOURCES = ("model/_layout.py", "model/_equations.py", "road/_pieces.py",
                   "integrate/_path.py", "integrate/_strobe.py", "integrate/_tangent.py",
                   "integrate/_jacobian.py", "integrate/_switches.py",
@@ -60,4 +68,4 @@ _DIR = cache_dir()
 if _DIR is not None:
     nb.config.CACHE_DIR = str(_DIR)
 
-__all__ = ["nb", "cache_dir", "kernel_digest"]
+__all__ = ["CONTRACT", "nb", "cache_dir", "kernel_digest"]

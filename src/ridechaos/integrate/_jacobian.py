@@ -9,12 +9,12 @@ import math
 
 import numpy as np
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import _spow, forces, small_sin_cos, stop_stiffness
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _dspow(x, n, fast, fast_n):
     """d/dx of sign(x) |x|**n = n |x|**(n - 1)."""
     ax = abs(x)
@@ -27,7 +27,7 @@ def _dspow(x, n, fast, fast_n):
     return n * ax ** (n - 1.0)
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def jacobian_rows(p, j, fast, act, y, zf, zfd, zr, zrd, jr):
     """Write ``jr[k, i] = d a_k / d y_i`` for the accelerations ``a = (x_b'', theta'', x_f'',
     x_r'')`` (4 x 8) at state ``y``; return ``(contact_f, contact_r, dd_f, dd_r, a)``: whether

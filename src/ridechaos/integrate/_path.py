@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import out_of_range, rk4_step, small_sin_cos
 from ridechaos.road._pieces import next_corner, road_piece
@@ -21,14 +21,14 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _interval(xb, t):
     n = xb.shape[0] - 1
     i = np.searchsorted(xb, t, side="right") - 1
     return min(max(i, 0), n - 1)
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def ppval(xb, c, t):
     """Evaluate a scipy-convention piecewise polynomial at ``t`` (extrapolating at the ends)."""
     i = _interval(xb, t)
@@ -39,7 +39,7 @@ def ppval(xb, c, t):
     return acc
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _time_at(xb, cv, cs, s_target, ta, tb):
     """The time in ``[ta, tb]`` at which the travelled distance reaches ``s_target``."""
     t = ta
@@ -60,7 +60,7 @@ def _time_at(xb, cv, cs, s_target, ta, tb):
     return t
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _substep(p, fast, act, y, s, t, h, xb, cv, wheelbase, zf0, slope_f, sf0, zr0, slope_r, sr0):
     """One RK4 step of length ``h`` from ``(y, s, t)`` on the road pieces given (the front's
     ``z = zf0 + slope_f (x - sf0)``, the rear's likewise); returns the new state and ``s``."""
@@ -81,7 +81,7 @@ def _substep(p, fast, act, y, s, t, h, xb, cv, wheelbase, zf0, slope_f, sf0, zr0
     return r, s + h / 6.0 * (v1 + 4.0 * vm + v4)
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _stop_side(p, y0, y2, y4, y6, k):
     """Which side of stop switch ``k`` (0/1 front jounce/rebound, 2/3 rear) the state is on."""
     sth, _ = small_sin_cos(y2)
@@ -94,7 +94,7 @@ def _stop_side(p, y0, y2, y4, y6, k):
     return d > p[L.STOP_REBOUND, 0]
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _stop_crossed(p, y, r):
     """True when a step from ``y`` to ``r`` engages or releases a stop."""
     for k in range(4):
@@ -103,7 +103,7 @@ def _stop_crossed(p, y, r):
     return False
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def integrate_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt,
                   tol, rec_every, hist_t, hist_s, hist_v, hist_y, sec_t, sec_v, sec_y,
                   final):  # fmt: skip
@@ -199,7 +199,7 @@ def integrate_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, d
     return status, n_hist, n_sec
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
 def pass_kernel(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, tol,
                 sec_t, sec_v, sec_y, n_sec, final, status, no_history):  # fmt: skip
     """Run ``M`` variable-speed passes in parallel (one per parameter set / initial state).
@@ -221,7 +221,7 @@ def pass_kernel(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt,
         n_sec[j] = ns
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
 def road_kernel(y0, p, fast, act, road, wheelbase, start, v, t_end, dt, tol, rec_every,
                 hist_t, hist_s, hist_v, hist_y, n_hist, final, status):  # fmt: skip
     """``M`` constant-speed runs over one road (any road: a profile or a hump field), one per

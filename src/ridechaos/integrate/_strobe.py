@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import out_of_range, rk4_step
 
@@ -32,7 +32,7 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _on_field(m, nh):
     if m < 0:
         return 0.0
@@ -41,7 +41,17 @@ def _on_field(m, nh):
     return 1.0
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _paired(i, n):
+    """The block that loop iteration ``i`` of ``n`` runs: 0, n-1, 1, n-2, ... The threads take
+    contiguous ranges of iterations, and a block's work grows with its speeds (more periods in
+    a transient of given length), so in speed order the thread with the fast half waited for
+    the other: 1.6x instead of 2x on two cores. Paired, every range holds slow and fast blocks
+    alike. Blocks are independent, so the results are the same bits."""
+    return i // 2 if i % 2 == 0 else n - 1 - i // 2
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
                    nl):  # fmt: skip
     for j in range(nl):  # the block's lanes in use (W but in a last, partly filled block)
@@ -62,7 +72,7 @@ def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf
         y[7, j] = r[7]
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
     """Road input of sub-step ``k`` of period ``n``: slopes and the heights at its start,
     midpoint and end, each axle switched off outside the hump field (``strobe_kernel`` has the
@@ -78,7 +88,7 @@ def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
             zr1, zr1 + slope_r * (0.5 * dsk), zr1 + slope_r * dsk)  # fmt: skip
 
 
-@nb.njit(parallel=True, cache=True, nogil=True)
+@nb.njit(fastmath=CONTRACT, parallel=True, cache=True, nogil=True)
 def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0,
                   n_rec, lyap, scale, d0, section, final, status, stretch):  # fmt: skip
     """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for
@@ -112,7 +122,8 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     n_blocks = (m_total + per_block - 1) // per_block
     n_sub = frac.shape[0]
     n_win = n0.shape[1]
-    for b in nb.prange(n_blocks):
+    for i_block in nb.prange(n_blocks):
+        b = _paired(i_block, n_blocks)
         pb = np.empty((L.N_PARAM, W))
         y = np.empty((L.N_STATE, W))
         vv = np.empty(W)
@@ -201,7 +212,7 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                             y[q, js] = y[q, j] + d0 * scale[q] / math.sqrt(L.N_STATE)
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0, n_rec,
                     scale, d0, logs):  # fmt: skip
     """Full Lyapunov spectrum of one constant-speed trajectory by 8 shadow lanes.

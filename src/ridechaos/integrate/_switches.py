@@ -6,13 +6,13 @@ inside a step; ``_switch_gradient`` and ``_substep_ends`` give what the tangent 
 located crossing's motion with the state (the discrete form of the saltation matrix).
 """
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 from ridechaos.integrate._jacobian import _dspow, jacobian_rows
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import _spow, accelerations, small_sin_cos
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def road_at(a, b, dsk, zf1, slope_f, zr1, slope_r):
     """The road under the front and rear tyre at the start, middle and end of the sub-step
     from fraction ``a`` to ``b`` of a step over ``dsk`` of road: ``(zf_a, zr_a, zf_m, zr_m,
@@ -22,7 +22,7 @@ def road_at(a, b, dsk, zf1, slope_f, zr1, slope_r):
             zf1 + slope_f * (b * dsk), zr1 + slope_r * (b * dsk))  # fmt: skip
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _road_rates(p, i, fast, y, zf, zfd, zr, zrd):
     """``d(wheel acceleration)/d(road height)``, front and rear: the tyre's stiffness over the
     wheel's mass, 0 for a unilateral tyre off the road."""
@@ -38,7 +38,7 @@ def _road_rates(p, i, fast, y, zf, zfd, zr, zrd):
     return kf, kr
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _substep_ends(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
                   side_start, side_end, out_da, out_db, jr, ks, dd, ys, yn):  # fmt: skip
     """How the end state of the sub-step ``a -> b`` (as :func:`_substep`, same one-sided
@@ -91,7 +91,7 @@ def _substep_ends(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, 
         out_db[q] = h / 6.0 * sk + h6 * (dd[1, 0, q] + 2.0 * (dd[1, 1, q] + dd[1, 2, q]) + dd[1, 3, q])
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _switch_gradient(p, i, fast, kk, y, zf, zfd, zr, zrd, rate_f, rate_r, gv):
     """The gradient ``gv`` (8,) of switching function ``kk`` (:func:`switch_values`) in the
     state, and its rate per unit fraction of the step through the road (``rate_f, rate_r``:
@@ -127,7 +127,7 @@ def _switch_gradient(p, i, fast, kk, y, zf, zfd, zr, zrd, rate_f, rate_r, gv):
     return 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def stops_engaged(p, i, act, y):
     """Whether the front and the rear suspension are beyond a stop's clearance."""
     if not act:
@@ -142,7 +142,7 @@ def stops_engaged(p, i, act, y):
 N_SWITCH = 10  # damper rates (2), tyre compressions and raw tyre forces (4), stop overlaps (4)
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def switch_values(p, i, fast, act, y, zf, zfd, zr, zrd, g):
     """The switching functions of the half car at state ``y``: where one changes sign the
     field's derivative jumps (the damper's kink, a stop's engagement, a tyre's lift-off) or the
@@ -175,7 +175,7 @@ def switch_values(p, i, fast, act, y, zf, zfd, zr, zrd, g):
         g[6] = g[7] = g[8] = g[9] = -1.0
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _rhs(p, i, fast, act, y, zf, zfd, zr, zrd, out):
     a = accelerations(p, i, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], zf, zfd,
                       zr, zrd)  # fmt: skip
@@ -183,7 +183,7 @@ def _rhs(p, i, fast, act, y, zf, zfd, zr, zrd, out):
     out[4], out[5], out[6], out[7] = y[5], a[2], y[7], a[3]
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _state_substep(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
                    side_start, out, k):  # fmt: skip
     """The state alone through the sub-step ``a -> b`` (as :func:`_substep`, no tangent)."""
@@ -211,7 +211,7 @@ def _state_substep(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r,
         out[q] = y[q] + h6 * (k1[q] + 2.0 * (k2[q] + k3[q]) + k4[q])
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _crossing(p, i, fast, act, y, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
               side_start, kk, f_lo, f_hi, g, yt, k):  # fmt: skip
     """The fraction in ``(a, b)`` of the step at which switching function ``kk`` crosses

@@ -12,7 +12,7 @@ tyre lift-offs and stop engagements."""
 
 import numpy as np
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 from ridechaos.integrate._jacobian import jacobian_rows
 from ridechaos.integrate._switches import (
     N_SWITCH,
@@ -27,7 +27,7 @@ from ridechaos.integrate._switches import (
 from ridechaos.model._equations import out_of_range
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _stage(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out):
     """One RK4 stage: ``k = f(y)`` and ``dk = (df/dy) tm``; returns ``(on_f, on_r, dd_f, dd_r,
     tr J)``."""
@@ -44,7 +44,7 @@ def _stage(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out):
     return on_f, on_r, dd_f, dd_r, jr[0, 1] + jr[1, 3] + jr[2, 5] + jr[3, 7]
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _stage_side(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out, eps, yn):
     """A stage on a switching surface, seen from one side: evaluated ``eps`` (s; > 0 after
     the switch, < 0 before it) along the flow, so the field and its Jacobian are the ones of
@@ -56,7 +56,7 @@ def _stage_side(p, i, fast, act, y, zf, zfd, zr, zrd, tm, jr, k_out, dk_out, eps
                   dk_out)  # fmt: skip
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _substep(p, i, fast, act, y, tm, a, b, h, dsk, zf1, slope_f, zr1, slope_r, zfd, zrd,
              side_start, side_end, yo, to, w, d1, d2, d3, d4):  # fmt: skip
     """The RK4 sub-step from fraction ``a`` to ``b`` of a step of length ``h`` (road piece from
@@ -107,7 +107,7 @@ def _substep(p, i, fast, act, y, tm, a, b, h, dsk, zf1, slope_f, zr1, slope_r, z
 MAX_SPLITS = 8
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
 def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_base, n_per,
                  split, out_y, out_m, out_tr, out_ev, out_salt, status):  # fmt: skip
     """``n_per`` excitation periods of the RK4 map from ``y0`` at constant speeds ``v``

@@ -10,7 +10,7 @@ positive ``theta`` lowers the front.
 
 import math
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 from ridechaos.model import _layout as L
 
 # Taylor coefficients of sin and cos; with terms to theta**15 / theta**16 the truncation error
@@ -24,7 +24,7 @@ THETA_MAX = L.THETA_VALID  # rad; beyond it the polynomial sin/cos are not trust
 X_MAX = 1.0  # m; the default displacement limit of a vehicle (``Vehicle.x_max``)
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def small_sin_cos(x):
     """sin and cos of a pitch angle ``|x| <= 0.5`` by Taylor polynomials (vectorisable)."""
     x2 = x * x
@@ -35,7 +35,7 @@ def small_sin_cos(x):
     return s, c
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _spow(x, n, fast, fast_n):
     """sign(x) |x|**n. With ``fast`` (a compile-time constant at every call site) the exact
     square-root forms for n = 1.5 (``fast_n == 2``) and n = 1.25 (``fast_n == 1``)."""
@@ -49,7 +49,7 @@ def _spow(x, n, fast, fast_n):
     return math.copysign(ax**n, x)
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _stop_table(p, j, x):
     """The stop's force (N, >= 0) at compression ``x > 0`` (m): cubic Hermite between the
     table's knots, linear beyond the last."""
@@ -70,7 +70,7 @@ def _stop_table(p, j, x):
             + (t3 - t2) * hx * p[L.STOP_M + i + 1, j])  # fmt: skip
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _stop_table_slope(p, j, x):
     """d(stop force)/d(compression) at compression ``x > 0``: the Hermite cubic's derivative."""
     n = L.N_STOP_KNOTS
@@ -89,7 +89,7 @@ def _stop_table_slope(p, j, x):
             + (3 * t2 - 2 * t) * p[L.STOP_M + i + 1, j])  # fmt: skip
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def stop_stiffness(p, j, d):
     """d(stop force on the suspension, tension positive)/dD at extension ``d``: 0 inside the
     clearances (the Jacobian of the orbit tools adds it to the spring's)."""
@@ -102,7 +102,7 @@ def stop_stiffness(p, j, d):
     return 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def _stop(p, j, d):
     """Bump- and rebound-stop force on the suspension (tension positive) at extension ``d``
     from the static position: a compression beyond ``stop_jounce`` pushes body and wheel
@@ -116,7 +116,7 @@ def _stop(p, j, d):
     return 0.0
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     """Suspension forces ``F_f, F_r`` (tension positive), tyre forces ``P_f, P_r`` (pushing
     the wheel up) and ``sin, cos`` of the pitch: SPEC section 1.
@@ -174,7 +174,7 @@ def forces(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     return f_f, f_r, pt_f, pt_r, sth, cth
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def accelerations(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, zrd):
     """Accelerations ``(x_b'', theta'', x_f'', x_r'')`` of SPEC section 1 (arguments as for
     :func:`forces`)."""
@@ -190,7 +190,7 @@ def accelerations(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, zf, zfd, zr, 
     return a_b, a_th, a_f, a_r
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def rk4_step(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, h,
              zf1, zf2, zf3, zf4, zfd1, zfd2, zfd3, zfd4,
              zr1, zr2, zr3, zr4, zrd1, zrd2, zrd3, zrd4):  # fmt: skip
@@ -246,7 +246,7 @@ def rk4_step(p, j, fast, act, y0, y1, y2, y3, y4, y5, y6, y7, h,
     )
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def out_of_range(p, j, y0, y2, y4, y6):
     """True when the state left the vehicle's physical range (``Vehicle.x_max`` for the
     displacements, ``Vehicle.theta_max`` for the pitch) or is not finite."""
@@ -256,7 +256,7 @@ def out_of_range(p, j, y0, y2, y4, y6):
     return not ok  # NaN fails every comparison, so it is caught here too
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def forces_along(p, fast, act, y, zf, zfd, zr, zrd, out):
     """For states ``y`` (n, 8) and road inputs (n,), write ``out[i] = (F_f, F_r, P_f, P_r,
     x_b'', theta'')``; ``p`` is (N_PARAM, 1)."""

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 
-from ridechaos._numba import nb
+from ridechaos._numba import CONTRACT, nb
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _profile_piece(s, road):
     n = int(road[1])
     xs = road[2:2 + n]
@@ -20,7 +20,7 @@ def _profile_piece(s, road):
     return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), xs[i]
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _profile_corner(s, road, tol):
     """Every knot of a profile is a corner (kind 1: no section event)."""
     n = int(road[1])
@@ -31,7 +31,7 @@ def _profile_corner(s, road, tol):
     return xs[j], 1
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _periodic_piece(s, road):
     """A periodic profile ``(-2, n_periods, L_p, n, s..., z...)``: flat outside its periods."""
     nh, lp, n = road[1], road[2], int(road[3])
@@ -46,7 +46,7 @@ def _periodic_piece(s, road):
     return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), base + xs[i]
 
 
-@nb.njit(forceinline=True, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _periodic_corner(s, road, tol):
     """The next knot of a periodic profile beyond ``s + tol``; kind 0 at a period's start (a
     section event, as a hump's start), 1 elsewhere."""
@@ -67,7 +67,7 @@ def _periodic_corner(s, road, tol):
     return base + xs[j], 0 if j == 0 else 1
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def road_piece(s, road):
     """The linear road piece under road coordinate ``s``.
 
@@ -94,7 +94,7 @@ def road_piece(s, road):
     return 0.0, 0.0, base + s1
 
 
-@nb.njit(cache=True)
+@nb.njit(fastmath=CONTRACT, cache=True)
 def next_corner(s, road, tol):
     """The first corner of the road beyond ``s + tol``: ``(position, kind)``.
 
