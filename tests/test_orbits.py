@@ -149,13 +149,35 @@ def test_halfcar_orbits_batched_equal_one_at_a_time_and_match_the_sweep():
     rate = min(m["damping_ratio"] * 2 * np.pi * m["frequency_hz"]
                for m in rc.integrate.modes(rc.Vehicle()))  # fmt: skip
     np.testing.assert_allclose(ds["floquet_exponent"].values, -rate, rtol=0.02)
-    # the discrete map against the flow, 4th order in the step: 2.9e-8 at 30 km/h, 7e-11 at 100
-    assert np.all(ds["liouville_residual"].values < 5e-8)
+    # the discrete map against the flow, 4th order in the step, below 1e-8 (30 km/h refined)
+    assert np.all(ds["liouville_residual"].values < 1e-8)
+
+
+def test_orbits_refine_their_steps_until_the_liouville_identity_holds_to_1e_8():
+    """With 256 steps per period the map's volume contraction departs from the flow's by 2e-8
+    at 30 km/h (the longest steps). The orbit is then solved again with 512 steps, and its
+    multipliers move towards those of a 4096-step map; at 100 km/h 256 steps suffice."""
+    speeds = rc.kmh_to_ms(np.array([30.0, 100.0]))
+    raw = an.halfcar_orbits(speeds, liouville_tol=None)
+    assert raw["steps_per_period"].values.tolist() == [256, 256]
+    assert raw["liouville_residual"].values[0] > 1e-8  # the need for it
+    ds = an.halfcar_orbits(speeds)
+    assert ds["converged"].all()
+    assert ds["steps_per_period"].values.tolist() == [512, 256]
+    assert np.all(ds["liouville_residual"].values < 1e-8)
+    np.testing.assert_array_equal(ds["point"].values[1], raw["point"].values[1])
+    _, ref = _halfcar_mu(30.0, 4096)
+
+    def mu(d):
+        return np.sort_complex(d["multipliers_re"].values[0] + 1j * d["multipliers_im"].values[0])
+
+    assert np.max(np.abs(mu(ds) - ref)) < 0.1 * np.max(np.abs(mu(raw) - ref))
 
 
 def _halfcar_mu(speed_kmh, steps, vehicle=rc.Vehicle(), road=rc.HumpField(), split=True):
     ds = an.halfcar_orbits([rc.kmh_to_ms(speed_kmh)], vehicle, road,
-                           rc.Numerics(steps_per_period=steps), split=split)  # fmt: skip
+                           rc.Numerics(steps_per_period=steps), split=split,
+                           liouville_tol=None)  # fmt: skip
     assert bool(ds["converged"].values[0])
     return ds, np.sort_complex(ds["multipliers_re"].values[0] + 1j * ds["multipliers_im"].values[0])
 
@@ -278,7 +300,9 @@ def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_
     assert first_grazing["parameter"] < torus["parameter"] and first_grazing["located"]
     # located: just below it the orbit keeps both tyres on the road, just above the rear leaves
     h = first_grazing["parameter"]
-    sides = [an.halfcar_orbits([rc.kmh_to_ms(29.5)], road=rc.HumpField(h=h * f))["events"].values[0]
+    # (the branch's own map, 256 steps: a refined map grazes at a slightly other height)
+    sides = [an.halfcar_orbits([rc.kmh_to_ms(29.5)], road=rc.HumpField(h=h * f),
+                               liouville_tol=None)["events"].values[0]
              for f in (1 - 1e-7, 1 + 1e-7)]  # fmt: skip
     assert sides[0].tolist() == list(first_grazing["events_before"]) == [0, 0, 2, 2, 0, 0]
     assert sides[1].tolist() == list(first_grazing["events_after"]) == [0, 1, 2, 2, 0, 0]

@@ -247,6 +247,9 @@ MUTANTS = [
     Mutant("M61", "integrate", "integrate/_strobe.py",
            "    return i // 2 if i % 2 == 0 else n - 1 - i // 2\n", "    return i // 2\n",
            "constant-speed kernel: blocks paired wrong, some run twice and some never"),
+    Mutant("M62", "orbits", "analysis/_halfcar_orbits.py",
+           "                    r[key][idx[ok]] = val[ok]\n", "                    pass\n",
+           "orbit refinement: the finer map's orbit computed and then dropped"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -148,9 +148,28 @@ def _newton_batch(hmap: HalfCarMap, y0, speeds, tol, max_iter):
     return y, conv, iters
 
 
+LIOUVILLE_TOL = 1e-8  # the Liouville residual an orbit's steps are refined to (split maps)
+MAX_REFINED_STEPS = 4096  # steps per period the refinement stops at
+
+
+def _solve(hmap, guess, v, tol, max_iter):
+    """Newton at every speed, then the map, its derivative and the checks at the result."""
+    y, conv, iters = _newton_batch(hmap, guess, v, tol, max_iter)
+    safe = np.where(np.isfinite(y), y, 0.0)
+    py, mm, tr, ev, st = hmap.evaluate_batch(safe, v)
+    salt = hmap.last_saltations.copy()
+    res = np.max(np.abs(py - safe), axis=1)
+    conv &= (st == 0) & (res < 1e3 * tol * (1 + np.max(np.abs(safe), axis=1)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        liou = np.abs(np.log(np.abs(np.linalg.det(mm))) - tr)
+    return {"y": y, "conv": conv, "iters": iters, "mm": mm, "ev": ev, "salt": salt, "res": res,
+            "liou": liou}
+
+
 def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
                    numerics: Numerics = Numerics(), n: int = 1, y0=None, tol: float = 1e-12,
-                   max_iter: int = 25, active=None, split: bool = True) -> xr.Dataset:  # fmt: skip
+                   max_iter: int = 25, active=None, split: bool = True,
+                   liouville_tol: float | None = LIOUVILLE_TOL) -> xr.Dataset:  # fmt: skip
     """Period-``n`` orbits at constant ``speeds`` (m/s), all speeds in lockstep.
 
     The start of Newton at each speed is ``y0`` (default: a short run from rest, the section
@@ -162,11 +181,18 @@ def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
     multipliers keep RK4's 4th order; ``split=False`` gives the orbit of the constant-speed
     kernel's map (what a simulation from the orbit integrates).
 
+    With ``split`` and ``liouville_tol`` (default 1e-8), an orbit whose Liouville residual is
+    above it is solved again with twice the steps per period, from its point, until the
+    residual is below it or the steps reach 4096: the residual is RK4's error in the map's
+    volume contraction, largest at low speed where a period's steps are longest (2.1e-8 at
+    30 km/h with 256 steps, 2e-9 with 512). ``steps_per_period`` says what each orbit used.
+    ``liouville_tol=None``: every orbit at ``numerics.steps_per_period``.
+
     Returns an ``xarray.Dataset`` with ``point`` (speed, variable), ``multipliers_re`` and
     ``multipliers_im`` (speed, mu), ``max_modulus``, ``floquet_exponent`` (largest, 1/s),
     ``stable``, ``converged``, ``residual``, ``iterations``, ``liouville_residual``,
-    ``events`` (speed, event) over the n periods and ``saltations`` (touchdowns whose force
-    jump the tangent crossed).
+    ``steps_per_period``, ``events`` (speed, event) over the n periods and ``saltations``
+    (touchdowns whose force jump the tangent crossed).
     """
     from ridechaos.integrate import strobe_sweep
 
@@ -178,16 +204,31 @@ def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
         guess = np.where(np.isfinite(guess), guess, 0.0)
     else:
         guess = np.broadcast_to(np.asarray(y0, dtype=float), (v.size, 8)).copy()
-    y, conv, iters = _newton_batch(hmap, guess, v, tol, max_iter)
-    safe = np.where(np.isfinite(y), y, 0.0)
-    py, mm, tr, ev, st = hmap.evaluate_batch(safe, v)
-    salt = hmap.last_saltations.copy()
-    res = np.max(np.abs(py - safe), axis=1)
-    conv &= (st == 0) & (res < 1e3 * tol * (1 + np.max(np.abs(safe), axis=1)))
+    r = _solve(hmap, guess, v, tol, max_iter)
+    steps = np.full(v.size, int(numerics.steps_per_period), dtype=np.int64)
+    if split and liouville_tol is not None:
+        todo = r["conv"] & (r["liou"] > liouville_tol)
+        s = int(numerics.steps_per_period)
+        while np.any(todo) and 2 * s <= MAX_REFINED_STEPS:
+            s *= 2
+            idx = np.nonzero(todo)[0]
+            fine = HalfCarMap(vehicle, road, numerics.replace(steps_per_period=s), n, active,
+                              split)  # fmt: skip
+            rf = _solve(fine, r["y"][idx], v[idx], tol, max_iter)
+            ok = rf["conv"]
+            for key, val in rf.items():
+                if key == "iters":
+                    r[key][idx[ok]] += val[ok]
+                else:
+                    r[key][idx[ok]] = val[ok]
+            steps[idx[ok]] = s
+            todo[:] = False
+            todo[idx[ok]] = rf["liou"][ok] > liouville_tol
+    y, conv, iters, mm, ev, salt, res, liou = (r[k] for k in ("y", "conv", "iters", "mm", "ev",
+                                                             "salt", "res", "liou"))  # fmt: skip
     mus = np.array([sorted_multipliers(m) if np.all(np.isfinite(m)) else np.full(8, np.nan)
                     for m in mm])  # fmt: skip
     with np.errstate(divide="ignore", invalid="ignore"):
-        liou = np.abs(np.log(np.abs(np.linalg.det(mm))) - tr)
         maxmod = np.max(np.abs(mus), axis=1)
         period = road.period / v
         floquet = np.log(maxmod) / (n * period)
@@ -208,6 +249,8 @@ def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
             "residual": ("speed", res, {"long_name": "max |P^n(y) - y| at the orbit"}),
             "iterations": ("speed", iters),
             "liouville_residual": ("speed", liou),
+            "steps_per_period": ("speed", steps, {"long_name": "RK4 steps per period of the "
+                                                               "orbit's map"}),
             "events": (("speed", "event"), ev),
             "saltations": ("speed", salt, {"long_name": "saltation matrices applied (touchdowns "
                                                         "with a force jump)"}),
@@ -231,6 +274,7 @@ def halfcar_orbit(speed: float, vehicle: Vehicle = Vehicle(), road: HumpField = 
                 liouville_residual=float(ds["liouville_residual"].values[0]), parameter=speed)  # fmt: skip
     orb.events = {k: int(x) for k, x in zip(EVENT_NAMES, ds["events"].values[0], strict=True)}
     orb.saltations = int(ds["saltations"].values[0])
+    orb.steps_per_period = int(ds["steps_per_period"].values[0])
     return orb
 
 
@@ -297,7 +341,7 @@ def continue_halfcar(parameter: str, start: float, stop: float, vehicle: Vehicle
     if y0 is None:
         v0, veh0, rd0 = (start, vehicle, road) if parameter == "speed" else (
             speed, *_apply(parameter, start, vehicle, road))  # fmt: skip
-        y0 = halfcar_orbits([v0], veh0, rd0, numerics, n)["point"].values[0]
+        y0 = halfcar_orbits([v0], veh0, rd0, numerics, n, liouville_tol=None)["point"].values[0]
         if not np.all(np.isfinite(y0)):
             raise ValueError(f"no period-{n} orbit found at {parameter} = {start:g}")
     br = _continue(evaluate, np.asarray(y0, float), float(start), float(stop),

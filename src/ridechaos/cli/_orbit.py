@@ -48,7 +48,7 @@ def orbit(vehicle, road, numerics, speed, n, as_json):
     v = _speed(speed)
     orb = halfcar_orbit(v, vehicle, road, numerics, n)
     out = {"speed_kmh": speed, **orb.to_dict(), "events": orb.events,
-           "saltations": orb.saltations,
+           "saltations": orb.saltations, "steps_per_period": orb.steps_per_period,
            "point": dict(zip(STATE_NAMES, orb.to_dict()["point"], strict=True))}  # fmt: skip
     if not orb.converged:
         out["note"] = ("Newton did not converge: no period-n orbit near the state after the "
@@ -61,7 +61,7 @@ def orbit(vehicle, road, numerics, speed, n, as_json):
                f"residual {orb.residual:.1e}")  # fmt: skip
     click.echo(f"  largest |mu| {orb.max_modulus:.6f}, Floquet exponent "
                f"{float(max(orb.floquet_exponents)):.4f} 1/s; Liouville residual "
-               f"{orb.liouville_residual:.1e}")  # fmt: skip
+               f"{orb.liouville_residual:.1e} ({orb.steps_per_period} steps per period)")  # fmt: skip
     for z in orb.multipliers:
         click.echo(f"  mu = {z.real:+.6f} {z.imag:+.6f}i   |mu| = {abs(z):.6f}")
     click.echo("  events per orbit: " + ", ".join(f"{k} {v}" for k, v in orb.events.items())
