@@ -461,6 +461,7 @@ def test_branch_switching_on_the_half_car_at_a_period_doubling_of_high_humps():
         an.switch_halfcar_branch("hump-height", {"kind": "torus", "parameter": 0.1}, 0.12, speed=v)
 
 
+@pytest.mark.slow  # 20-40 s on two cores (no mutant needs it): the slow stage of .ci/run
 def test_two_parameter_continuation_follows_mathieus_b1_curve_to_its_small_q_series():
     """The period doubling b_1(q) of the Mathieu equation, located at q = 1 (-0.1102488170),
     followed in (a, q) down to q = 0.01, where b_1 = 1 - q - q^2/8 + q^3/64 - q^4/1536 + ...
