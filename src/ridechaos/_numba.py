@@ -21,7 +21,7 @@ import numba as nb
 
 # The kernels let LLVM fuse a multiply and an add into one fused multiply-add (one rounding
 # instead of two), as C compilers do by default; nothing else of fast math (no reassociation,
-# no approximate functions, NaN and infinity kept). Fusing makes the paper's sweep 1.4x faster
+# no approximate functions, NaN and infinity kept). Fusing makes the kernel (bench_kernel) 1.4x faster
 # on an AVX-512 machine and 1.3x on AVX2 (``docs/performance.md``). The last bits of a state
 # then differ from an unfused build, so a chaotic trajectory follows another path of the same
 # attractor after some periods; periodic results agree to about 1e-14.
