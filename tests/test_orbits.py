@@ -172,6 +172,8 @@ def test_orbits_refine_their_steps_until_the_liouville_identity_holds_to_1e_8():
         return np.sort_complex(d["multipliers_re"].values[0] + 1j * d["multipliers_im"].values[0])
 
     assert np.max(np.abs(mu(ds) - ref)) < 0.1 * np.max(np.abs(mu(raw) - ref))
+    with pytest.raises(ValueError, match="liouville_tol must be > 0"):
+        an.halfcar_orbits(speeds, liouville_tol=0.0)
 
 
 def _halfcar_mu(speed_kmh, steps, vehicle=rc.Vehicle(), road=rc.HumpField(), split=True):

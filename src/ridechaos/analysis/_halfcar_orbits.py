@@ -196,6 +196,8 @@ def halfcar_orbits(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpF
     """
     from ridechaos.integrate import strobe_sweep
 
+    if liouville_tol is not None and not liouville_tol > 0:
+        raise ValueError(f"liouville_tol must be > 0 or None, got {liouville_tol!r}")
     v = np.atleast_1d(np.asarray(speeds, dtype=float))
     hmap = HalfCarMap(vehicle, road, numerics, n, active, split)
     if y0 is None:
