@@ -30,7 +30,7 @@ def main():
         "default (exponents 1.25/1.5 by square roots)": lambda: run_strobe(V, rc.Vehicle(), numerics=NUM),
         "general power law x**n (n_f1 = 1.2500001)": lambda: run_strobe(
             V, rc.Vehicle(n_f1=1.2500001, n_r1=1.2500001), numerics=NUM),
-        "with Lyapunov shadow lanes (per speed)": lambda: run_strobe(V, rc.Vehicle(), numerics=NUM,
+        "with the Lyapunov tangent (per speed)": lambda: run_strobe(V, rc.Vehicle(), numerics=NUM,
                                                                      lyapunov=True),
         "linear law (no square roots)": lambda: run_strobe(V, rc.Vehicle(force_law="linear"),
                                                            numerics=NUM),

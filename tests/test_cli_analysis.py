@@ -22,7 +22,7 @@ def test_analyze_json_explains_its_class(tmp_path, capsys):
     assert obj["lle"] < 0 and obj["lle"] + 3 * obj["lle_uncertainty"] < 0
     assert obj["section_drift"] < obj["thresholds"]["tol"]
     assert set(obj["section"]) == set(rc.STATE_NAMES) and len(obj["section"]["x_b"]) == 300
-    # the spectrum's largest exponent agrees with the shadow-lane estimate
+    # the spectrum's largest exponent (eight shadows) agrees with the tangent estimate
     assert obj["spectrum"][0] == pytest.approx(obj["lle"], abs=3 * obj["lle_uncertainty"])
     assert any(f.endswith(".png") for f in obj["files"]) and any(f.endswith(".svg")
                                                                  for f in obj["files"])

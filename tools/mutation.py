@@ -104,8 +104,15 @@ MUTANTS = [
            "        return h, -h / a, base + s1", "falling ramp starts at the wrong place"),
     # -- integrate -----------------------------------------------------------------------------
     Mutant("M17", "integrate", "model/_equations.py",
-           "y1 + h6 * (a1 + 2.0 * (a2 + a3) + a4),",
-           "y1 + h6 * (a1 + 2.0 * a2 + a3 + a4) * 1.0,", "RK4 weights wrong in one component"),
+           "y1 + h6 * (a1 + 2.0 * (a2 + a3) + a4),\n        y2 + h6 * (y3 + 2.0 * (u3 + w3) + q3),"
+           "\n        y3 + h6 * (b1 + 2.0 * (b2 + b3) + b4),\n        y4 + h6 * (y5 + 2.0 * (u5 + w5)"
+           " + q5),\n        y5 + h6 * (c1 + 2.0 * (c2 + c3) + c4),\n        y6 + h6 * (y7 + 2.0 * "
+           "(u7 + w7) + q7),\n        y7 + h6 * (d1 + 2.0 * (d2 + d3) + d4),\n    )",
+           "y1 + h6 * (a1 + 2.0 * a2 + a3 + a4) * 1.0,\n        y2 + h6 * (y3 + 2.0 * (u3 + w3) + "
+           "q3),\n        y3 + h6 * (b1 + 2.0 * (b2 + b3) + b4),\n        y4 + h6 * (y5 + 2.0 * "
+           "(u5 + w5) + q5),\n        y5 + h6 * (c1 + 2.0 * (c2 + c3) + c4),\n        y6 + h6 * "
+           "(y7 + 2.0 * (u7 + w7) + q7),\n        y7 + h6 * (d1 + 2.0 * (d2 + d3) + d4),\n    )",
+           "RK4 weights wrong in one component (of rk4_step)"),
     Mutant("M18", "integrate", "integrate/_path.py", "            cr += wheelbase",
            "            cr += 0.0", "variable-speed path splits rear steps at the wrong place"),
     # -- analysis ------------------------------------------------------------------------------
@@ -250,6 +257,13 @@ MUTANTS = [
     Mutant("M62", "orbits", "analysis/_halfcar_orbits.py",
            "                    r[key][idx[ok]] = val[ok]\n", "                    pass\n",
            "orbit refinement: the finer map's orbit computed and then dropped"),
+    Mutant("M63", "integrate", "model/_equations.py",
+           "        v1 + h6 * (va1 + 2.0 * (va2 + va3) + va4),\n",
+           "        v1 + h6 * (va1 + 2.0 * va2 + va3 + va4) * 1.0,\n",
+           "Lyapunov tangent: RK4 weights wrong in one component of the tangent step"),
+    Mutant("M64", "integrate", "model/_equations.py",
+           "    vp_f = vp_f if on_f else 0.0\n", "    vp_f = vp_f\n",
+           "Lyapunov tangent: a lifted front tyre keeps its stiffness in the tangent"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

@@ -191,8 +191,7 @@ def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Nu
     final = np.full((k, m, 8), np.nan)
     status = np.zeros((k, m), dtype=np.int8)
     stretch = np.full((k, m, numerics.periods), np.nan)
-    per_block = W // 2 if lyapunov else W
-    with threads_for(-(-m // per_block)):
+    with threads_for(-(-m // W)):
         strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
                       tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
                       bool(lyapunov), SHADOW_SCALE, SHADOW_D0, section, final, status,

@@ -5,26 +5,12 @@ law (damper rate on its side, a lifted unilateral tyre's zero stiffness, stop sl
 gains); a test compares it with central differences of the kernel for every force law.
 """
 
-import math
 
 import numpy as np
 
 from ridechaos._numba import CONTRACT, nb
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import _spow, forces, small_sin_cos, stop_stiffness
-
-
-@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
-def _dspow(x, n, fast, fast_n):
-    """d/dx of sign(x) |x|**n = n |x|**(n - 1)."""
-    ax = abs(x)
-    if fast:
-        if fast_n == 2:
-            return 1.5 * math.sqrt(ax)
-        return 1.25 * math.sqrt(math.sqrt(ax))
-    if n == 1.0:
-        return 1.0
-    return n * ax ** (n - 1.0)
+from ridechaos.model._equations import _dspow, _spow, forces, small_sin_cos, stop_stiffness
 
 
 @nb.njit(fastmath=CONTRACT, cache=True)

@@ -16,7 +16,13 @@ import numpy as np
 
 from ridechaos._numba import CONTRACT, nb
 from ridechaos.model import _layout as L
-from ridechaos.model._equations import out_of_range, rk4_step
+from ridechaos.model._equations import (
+    _accelerations_tangent_called,
+    accelerations_tangent,
+    out_of_range,
+    rk4_step,
+    rk4_tangent_step,
+)
 
 W = 32  # lanes per block
 # The lane loop's vector body takes 4 doubles (ymm) per step here; lanes past a multiple of it
@@ -73,6 +79,47 @@ def _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2, zf
 
 
 @nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _advance_lanes_tangent(acc, pb, y, tv, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2,
+                           zf4, zr1, zr2, zr4, nl):  # fmt: skip
+    """``_advance_lanes`` with each lane's tangent vector ``tv[:, j]`` carried along (``acc``:
+    the stage function, see ``rk4_tangent_step``)."""
+    for j in range(nl):
+        h = fk * dtl[j]
+        zfd = slope_f * vv[j]
+        zrd = slope_r * vv[j]
+        r = rk4_tangent_step(acc, pb, j, fast, act,
+                             y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j], y[6, j],
+                             y[7, j], tv[0, j], tv[1, j], tv[2, j], tv[3, j], tv[4, j],
+                             tv[5, j], tv[6, j], tv[7, j], h,
+                             zf1, zf2, zf4, zfd, zr1, zr2, zr4, zrd)  # fmt: skip
+        y[0, j] = r[0]
+        y[1, j] = r[1]
+        y[2, j] = r[2]
+        y[3, j] = r[3]
+        y[4, j] = r[4]
+        y[5, j] = r[5]
+        y[6, j] = r[6]
+        y[7, j] = r[7]
+        tv[0, j] = r[8]
+        tv[1, j] = r[9]
+        tv[2, j] = r[10]
+        tv[3, j] = r[11]
+        tv[4, j] = r[12]
+        tv[5, j] = r[13]
+        tv[6, j] = r[14]
+        tv[7, j] = r[15]
+
+
+@nb.njit(fastmath=CONTRACT, cache=True)
+def _advance_lanes_tangent_called(pb, y, tv, vv, dtl, fk, fast, act, slope_f, slope_r, zf1, zf2,
+                                  zf4, zr1, zr2, zr4, nl):  # fmt: skip
+    """The tangent's general path, called rather than inlined into the kernel: it runs scalar
+    (``ax**n``, the stop tables), and inlined it cost the first compile 10-20 s."""
+    _advance_lanes_tangent(_accelerations_tangent_called, pb, y, tv, vv, dtl, fk, fast, act,
+                           slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
     """Road input of sub-step ``k`` of period ``n``: slopes and the heights at its start,
     midpoint and end, each axle switched off outside the hump field (``strobe_kernel`` has the
@@ -94,14 +141,17 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for
     ``n0[i, w] <= n < n0[i, w] + n_rec`` in each of ``K`` windows ``w``.
 
-    Windows share the run: the trajectory (and its shadow) from ``y0`` is integrated once, to
+    Windows share the run: the trajectory (and its tangent) from ``y0`` is integrated once, to
     the end of the latest window, and each window records its samples on the way, exactly what
-    a run with that window alone would record (same steps, same shadow renormalisations).
+    a run with that window alone would record (same steps, same renormalisations).
 
-    With ``lyap``, every trajectory gets a shadow lane started ``d0`` away (in the norm scaled
-    by ``scale``); after each period the separation's growth is logged and the shadow is put
-    back to distance ``d0`` along the separation (Benettin's two-trajectory method). The
-    shadows double the work, not the memory of the samples.
+    With ``lyap``, every trajectory carries a tangent vector in its own lane: the variational
+    equations of the discrete RK4 map (``rk4_tangent_step``), started along ``scale`` with
+    unit length in the norm scaled by ``scale``. After each period the log of its length is
+    logged and it is scaled back to unit length (Benettin's method in the tangent space). The
+    trajectory's numbers are those of a run without ``lyap``; the tangent takes no square
+    roots of its own, so it costs far less than the shadow trajectory it replaced (measured in
+    ``docs/performance.md``). ``d0`` is kept for the signature and is not used.
 
     Parameters
     ----------
@@ -111,14 +161,14 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     frac, zf, sf, zr, sr, foff, roff : road table of one period (``HumpField.strobe_table``).
     ds : road advance of one step (m).   nh : number of humps (-1: endless).
     n0 : (M, K) first recorded period per trajectory and window.   n_rec : samples per window.
-    lyap : bool.   scale : (8,) norm scales.   d0 : shadow separation (scaled norm).
+    lyap : bool.   scale : (8,) norm scales.   d0 : unused.
     section : (K, M, n_rec, 8) out.   final : (K, M, 8) out, state at each window's last sample.
     status : (K, M) out, 0 ok, 1 diverged (by the window's last sample).
-    stretch : (K, M, n_rec) out with ``lyap``: log of the separation's growth over the period
-        that ends at each sample.
+    stretch : (K, M, n_rec) out with ``lyap``: log of the tangent's growth over the period that
+        ends at each sample.
     """
     m_total = v.shape[0]
-    per_block = W // 2 if lyap else W
+    per_block = W
     n_blocks = (m_total + per_block - 1) // per_block
     n_sub = frac.shape[0]
     n_win = n0.shape[1]
@@ -126,25 +176,24 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
         b = _paired(i_block, n_blocks)
         pb = np.empty((L.N_PARAM, W))
         y = np.empty((L.N_STATE, W))
+        tv = np.empty((L.N_STATE, W))
         vv = np.empty(W)
         dtl = np.empty(W)
         first = np.empty((n_win, W), dtype=np.int64)
         alive = np.ones(W, dtype=np.bool_)
         n_last = 0
-        # lanes [0, u) carry this block's u trajectories; with lyap, lane j + u shadows j; the
-        # lanes past those are not advanced (one speed costs two lanes, not a block of W)
+        # lanes [0, u) carry this block's u trajectories (with lyap, each with its tangent)
         u = min(per_block, m_total - b * per_block)
-        nl = 2 * u if lyap else u
+        nl = u
         # advance whole vector steps (see VECTOR_LANES)
         n_adv = -(-nl // VECTOR_LANES) * VECTOR_LANES
         for j in range(W):
-            idx = b * per_block + (j % u if j < nl else u - 1)
+            idx = b * per_block + min(j, u - 1)
             for q in range(L.N_PARAM):
                 pb[q, j] = p[idx, q]
             for q in range(L.N_STATE):
                 y[q, j] = y0[idx, q]
-                if u <= j < nl:
-                    y[q, j] += d0 * scale[q] / math.sqrt(L.N_STATE)
+                tv[q, j] = scale[q] / math.sqrt(L.N_STATE)
             vv[j] = v[idx]
             dtl[j] = ds / v[idx]
             for w in range(n_win):
@@ -177,7 +226,15 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                 zr2 = zr1 + slope_r * (0.5 * dsk)
                 zf4 = zf1 + slope_f * dsk
                 zr4 = zr1 + slope_r * dsk
-                if fast and not act:  # the common case, with constant flags: vectorises
+                if lyap and fast and not act:
+                    _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk, True,
+                                           False, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
+                                           n_adv)  # fmt: skip
+                elif lyap:
+                    _advance_lanes_tangent_called(pb, y, tv, vv, dtl, fk, fast, act, slope_f,
+                                                  slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
+                                                  n_adv)  # fmt: skip
+                elif fast and not act:  # the common case, with constant flags: vectorises
                     _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
                                    zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
                 else:
@@ -190,26 +247,24 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                         y[q, j] = 0.0
             if lyap:
                 for j in range(u):
-                    js = j + u
                     dist = 0.0
                     for q in range(L.N_STATE):
-                        dq = (y[q, js] - y[q, j]) / scale[q]
+                        dq = tv[q, j] / scale[q]
                         dist += dq * dq
                     dist = math.sqrt(dist)
                     idx = b * per_block + j
-                    good = alive[j] and alive[js] and dist > 0.0
+                    good = alive[j] and 0.0 < dist < math.inf
                     for w in range(n_win):
                         m = n + 1 - first[w, j]
                         if idx < m_total and 0 <= m < n_rec:
-                            stretch[w, idx, m] = math.log(dist / d0) if good else np.nan
-                    if dist > 0.0 and alive[js]:
-                        f = d0 / dist
+                            stretch[w, idx, m] = math.log(dist) if good else np.nan
+                    if good:
+                        f = 1.0 / dist
                         for q in range(L.N_STATE):
-                            y[q, js] = y[q, j] + f * (y[q, js] - y[q, j])
-                    else:  # restart a lost shadow
-                        alive[js] = True
+                            tv[q, j] *= f
+                    else:  # restart a lost tangent (a diverged lane's is never read again)
                         for q in range(L.N_STATE):
-                            y[q, js] = y[q, j] + d0 * scale[q] / math.sqrt(L.N_STATE)
+                            tv[q, j] = scale[q] / math.sqrt(L.N_STATE)
 
 
 @nb.njit(fastmath=CONTRACT, cache=True)
