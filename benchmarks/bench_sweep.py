@@ -46,14 +46,14 @@ def main() -> None:
     steps = int(periods.sum()) * numerics.steps_per_period
     print(f"machine        : {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores, numba {numba.__version__}, {numba.get_num_threads()} threads")
-    what = "classified sweep (shadow lanes: 2 trajectories per speed)" if args.classified else (
+    what = "classified sweep (a Lyapunov tangent per speed)" if args.classified else (
         "sections only")
     print(f"workload       : {args.speeds} speeds x (60 s + 300 periods) x 256 steps/period, "
           f"{what}")
     print(f"compile/load   : {warm:.2f} s")
     print(f"RK4 steps      : {steps:.3e}")
     print(f"wall time      : {best:.2f} s")
-    print(f"ns/step/traj   : {best / steps * 1e9:.2f}  (per speed, shadows included)")
+    print(f"ns/step/traj   : {best / steps * 1e9:.2f}  (per speed, tangent included)")
     print(f"status ok      : {int((ds['status'].values == 0).sum())} / {args.speeds}")
     import tempfile
     from pathlib import Path

@@ -198,7 +198,7 @@ def constant_sweeps(speeds, transients, vehicle: Vehicle = Vehicle(),
     """Independent sweeps (every speed from rest) for several transients (s) in one run.
 
     Returns one dataset per transient, each the same as ``constant_sweep(speeds, vehicle,
-    road, numerics.replace(transient=t))`` (the trajectory from rest and its shadow are the
+    road, numerics.replace(transient=t))`` (the trajectory from rest and its tangent are the
     same up to the shorter transient's record, so one run to the end of the longest records
     them all): the work of the longest sweep alone.
     """

@@ -120,9 +120,9 @@ def extended_exponents(speeds, vehicle, road, numerics, rel: float = 0.1,
     """Largest Lyapunov exponents whose record extends itself until they have converged.
 
     Each speed (m/s) runs its transient and ``numerics.periods`` recorded periods with a
-    shadow; while the exponent's uncertainty (``lle_estimate``) is above ``rel`` times its
+    Lyapunov tangent; while the exponent's uncertainty (``lle_estimate``) is above ``rel`` times its
     magnitude, the speed runs again with a record four times as long (from the same start, so
-    the shadow is never restarted and the estimate is the plain finite-time exponent of the
+    the tangent is never restarted and the estimate is the plain finite-time exponent of the
     longer record), up to ``max_periods``. Speeds run in lockstep; a speed stops when it has
     converged.
 

@@ -120,9 +120,10 @@ def check_sweep_work(speeds, road: HumpField, numerics: Numerics, lyapunov: bool
                numerics.steps_per_period, what or f"this sweep of {v.size} speed(s)")  # fmt: skip
 
 
-# Norm for the separation of a shadow trajectory: 1 mm, 1 mrad, 1 cm/s, 10 mrad/s count alike.
+# Norm of a state variation (the sweep's Lyapunov tangent, the spectrum's shadow separations):
+# 1 mm, 1 mrad, 1 cm/s, 10 mrad/s count alike.
 SHADOW_SCALE = np.array([1e-3, 1e-2, 1e-3, 1e-2, 1e-3, 1e-2, 1e-3, 1e-2])
-SHADOW_D0 = 1e-6  # initial separation in that norm: 1 nm in position
+SHADOW_D0 = 1e-6  # the spectrum's shadows start this far away in that norm: 1 nm in position
 
 
 def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics(), y0=None,
@@ -147,7 +148,7 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
     n0 : ndarray of int64, shape (M,)
         ``ceil(transient / T)`` per trajectory.
     stretch : ndarray, shape (M, periods)
-        With ``lyapunov``: log growth of a shadow's separation over the period ending at each
+        With ``lyapunov``: log growth of the Lyapunov tangent over the period ending at each
         sample (sum / time = largest Lyapunov exponent); NaN otherwise.
     """
     return run_strobe_windows(speeds, vehicles, road, numerics, (numerics.transient,), y0,
@@ -161,7 +162,7 @@ def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Nu
     the longest, recording ``numerics.periods`` samples after each transient on the way.
 
     Returns one tuple per transient, each exactly what ``run_strobe`` returns with
-    ``numerics.replace(transient=t)`` (the same steps and shadow renormalisations; the runs
+    ``numerics.replace(transient=t)`` (the same steps and tangent renormalisations; the runs
     share their common start). The work is that of the longest transient alone.
     """
     v = np.array(np.atleast_1d(np.asarray(speeds, dtype=float)), order="C", copy=True)
@@ -194,7 +195,7 @@ def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Nu
     with threads_for(-(-m // W)):
         strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
                       tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
-                      bool(lyapunov), SHADOW_SCALE, SHADOW_D0, section, final, status,
+                      bool(lyapunov), SHADOW_SCALE, 0.0, section, final, status,
                       stretch)  # fmt: skip
     return [(section[w], final[w], status[w], np.ascontiguousarray(n0[:, w]), stretch[w])
             for w in range(k)]  # fmt: skip
@@ -217,8 +218,9 @@ def strobe_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpFie
     y0 : array_like, shape (8,) or (M, 8), optional
         Initial states (e.g. the final states of a previous sweep for a continuation).
     lyapunov : bool
-        Also run a shadow trajectory per speed and return ``log_stretch`` (speed, sample), the
-        log growth of its separation over each recorded period (twice the work).
+        Also carry a Lyapunov tangent per speed (the variational equations of the RK4 map)
+        and return ``log_stretch`` (speed, sample), the log growth of its length over each
+        recorded period (about 1.4x the work).
 
     Returns
     -------
@@ -253,8 +255,9 @@ def strobe_dataset(speeds, out, vehicle: Vehicle, road: HumpField, numerics: Num
     extra = {}
     if lyapunov:
         extra["log_stretch"] = (("speed", "sample"), stretch,
-                                {"long_name": "log growth of a shadow's separation per period",
-                                 "d0": SHADOW_D0})  # fmt: skip
+                                {"long_name": "log growth of the Lyapunov tangent per period",
+                                 "method": "tangent of the discrete RK4 map, renormalised to "
+                                           "unit length every period"})  # fmt: skip
     return xr.Dataset(
         {
             **extra,
