@@ -25,6 +25,7 @@ def test_logistic_map_at_r4_has_exponent_ln2():
     assert lam == pytest.approx(np.log(2.0), abs=0.01)
 
 
+@pytest.mark.slow  # 12-23 s; in the slow stage to keep the default suite near 5 minutes
 def test_lorenz_spectrum():
     sys = an.ode(lorenz, jac=lorenz_jac)
     lam = an.lyapunov_spectrum(sys, [1.0, 1.0, 1.0], dt=0.01, transient=20.0, total=400.0)

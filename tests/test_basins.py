@@ -40,6 +40,7 @@ def test_one_attractor_at_the_papers_speed_and_the_seed_reproduces_it():
     assert not np.array_equal(other["starts"], r["starts"])
 
 
+@pytest.mark.slow  # 12-23 s; in the slow stage to keep the default suite near 5 minutes
 def test_near_a_fold_60_s_leaves_runs_unsettled_and_240_s_settles_them_all():
     """25 km/h, 70.5 mm humps, just past the fold on the branch's left flank: after 60 s a
     third of the runs still drift (the fold's ghost slows them), not a second attractor; after

@@ -88,6 +88,7 @@ def test_chunked_sweep_equals_unchunked_and_refuses_other_configs(tmp_path):
     np.testing.assert_array_equal(up["section"].values, up_chunked["section"].values)
 
 
+@pytest.mark.slow  # 12-23 s; in the slow stage to keep the default suite near 5 minutes
 def test_sweep_killed_and_resumed_equals_uninterrupted(tmp_path):
     args = ["--from", "30", "--to", "100", "--step", "1", "--chunk", "4", "--transient", "20",
             "--periods", "100", "--quiet"]  # fmt: skip

@@ -103,6 +103,7 @@ def test_advise_json_speeds_round_trip_to_the_grid(capsys):
     assert "30.100000" not in text and "30.299999" not in text
 
 
+@pytest.mark.slow  # 12-23 s; in the slow stage to keep the default suite near 5 minutes
 def test_ctrl_c_leaves_only_complete_files(tmp_path):
     """SIGINT to a running sweep: exit 130, one line, no traceback; the chunks already written
     are whole NetCDF files and nothing half-written is left."""
