@@ -113,11 +113,13 @@ def check_work(steps: float, periods: float, steps_per_period: int, what: str) -
 def check_sweep_work(speeds, road: HumpField, numerics: Numerics, lyapunov: bool = True,
                      what: str | None = None) -> None:  # fmt: skip
     """Refuse (``ValueError``) a constant-speed sweep over ``speeds`` (m/s) whose RK4 steps,
-    all speeds together, exceed :data:`MAX_STEPS`; call it before the first chunk runs."""
+    all speeds together, exceed :data:`MAX_STEPS`; call it before the first chunk runs. With
+    ``lyapunov`` the tangent rides the same steps (about 1.4x their cost), so the count is the
+    same; it doubled while the exponent took a shadow trajectory."""
     v = np.atleast_1d(np.asarray(speeds, dtype=float))
     n_periods = float(np.sum(np.ceil(numerics.transient * v / road.period))) + v.size * numerics.periods
-    check_work(n_periods * numerics.steps_per_period * (2 if lyapunov else 1), n_periods,
-               numerics.steps_per_period, what or f"this sweep of {v.size} speed(s)")  # fmt: skip
+    check_work(n_periods * numerics.steps_per_period, n_periods, numerics.steps_per_period,
+               what or f"this sweep of {v.size} speed(s)")  # fmt: skip
 
 
 # Norm of a state variation (the sweep's Lyapunov tangent, the spectrum's shadow separations):
