@@ -40,8 +40,8 @@ PKG = "src/ridechaos"
 DEFAULT_TESTS = [
     "tests/test_physics.py", "tests/test_classifier.py", "tests/test_model.py",
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
-    "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py", "tests/test_cli.py",
-    "tests/test_cli_analysis.py", "tests/test_roads.py",
+    "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py",
+    "tests/test_tangent.py", "tests/test_cli.py", "tests/test_cli_analysis.py", "tests/test_roads.py",
     "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
 ]  # fmt: skip
 

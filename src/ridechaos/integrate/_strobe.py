@@ -137,7 +137,7 @@ def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
 
 @nb.njit(fastmath=CONTRACT, parallel=True, cache=True, nogil=True)
 def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0,
-                  n_rec, lyap, scale, d0, section, final, status, stretch):  # fmt: skip
+                  n_rec, lyap, scale, section, final, status, stretch):  # fmt: skip
     """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for
     ``n0[i, w] <= n < n0[i, w] + n_rec`` in each of ``K`` windows ``w``.
 
@@ -151,7 +151,7 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     logged and it is scaled back to unit length (Benettin's method in the tangent space). The
     trajectory's numbers are those of a run without ``lyap``; the tangent takes no square
     roots of its own, so it costs far less than the shadow trajectory it replaced (measured in
-    ``docs/performance.md``). ``d0`` is kept for the signature and is not used.
+    ``docs/performance.md``).
 
     Parameters
     ----------
@@ -161,7 +161,7 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     frac, zf, sf, zr, sr, foff, roff : road table of one period (``HumpField.strobe_table``).
     ds : road advance of one step (m).   nh : number of humps (-1: endless).
     n0 : (M, K) first recorded period per trajectory and window.   n_rec : samples per window.
-    lyap : bool.   scale : (8,) norm scales.   d0 : unused.
+    lyap : bool.   scale : (8,) norm scales of the tangent's length.
     section : (K, M, n_rec, 8) out.   final : (K, M, 8) out, state at each window's last sample.
     status : (K, M) out, 0 ok, 1 diverged (by the window's last sample).
     stretch : (K, M, n_rec) out with ``lyap``: log of the tangent's growth over the period that
