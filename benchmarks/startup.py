@@ -1,6 +1,9 @@
 """Start-up and first-run costs, as a new user meets them. Prints:
 
 - ``python -c pass`` against ``ridechaos --help`` and ``ridechaos simulate --help`` (best of 10);
+- the floors under a one-speed command once compiled, in fresh processes (best of 5): importing
+  numpy, and importing Numba and calling one trivial kernel loaded from Numba's cache (Numba
+  sets up its typing and lowering tables on the first load, whatever the kernel's size);
 - in a fresh virtual environment with ridechaos installed from this checkout (unless
   ``--no-venv``): the first ``ridechaos simulate --speed 54.2 --json --no-files`` (every kernel
   it needs compiled and cached), the second one (loaded from the cache), the same for
@@ -57,6 +60,15 @@ def main() -> None:
     print(f"python -c pass           : {bare * 1e3:7.1f} ms")
     print(f"ridechaos --help         : {top * 1e3:7.1f} ms  (+{(top - bare) * 1e3:.0f} ms)")
     print(f"ridechaos simulate --help: {sub * 1e3:7.1f} ms  (+{(sub - bare) * 1e3:.0f} ms)")
+    print(f"import numpy             : {best_of([sys.executable, '-c', 'import numpy'], 5):7.2f} s")
+    with tempfile.TemporaryDirectory(prefix="ridechaos-numba-floor-") as tmp:
+        script = Path(tmp) / "trivial.py"
+        script.write_text("import numba\n\n@numba.njit(cache=True)\ndef f(x):\n    return x + 1.0\n\n"
+                          "f(1.0)\n")  # fmt: skip
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(Path(tmp) / "cache"))
+        subprocess.run([sys.executable, str(script)], check=True, env=env)  # compile and cache
+        floor = best_of([sys.executable, str(script)], 5, env=env)
+    print(f"Numba, one cached kernel : {floor:7.2f} s  (the floor of any command that runs one)")
     if args.no_venv:
         return
     with tempfile.TemporaryDirectory(prefix="ridechaos-first-run-") as tmp:

@@ -16,7 +16,7 @@ from ridechaos.cli import main
 from ridechaos.cli._common import kmh_grid
 from ridechaos.cli._registry import COMMANDS
 
-HEAVY = ("numba", "scipy", "xarray", "matplotlib", "dask", "h5netcdf")
+HEAVY = ("numpy", "numba", "scipy", "xarray", "matplotlib", "dask", "h5netcdf")
 
 _HELP_PROBE = """
 import contextlib, io, json, sys
@@ -53,6 +53,29 @@ def test_registry_short_help_is_the_commands_own():
         assert cmd.name == name
         text = " ".join(cmd.help.split())
         assert text.startswith(short.rstrip(".")), (name, short, text[:120])
+
+
+def test_help_defaults_are_the_models_own():
+    """The flags' defaults are read without numpy (no model object is made for a --help): they
+    must still be the model's."""
+    import dataclasses
+
+    import click
+
+    from ridechaos.cli._options import model_options
+    from ridechaos.integrate import Numerics
+    from ridechaos.model import Vehicle
+    from ridechaos.road import HumpField
+
+    cmd = click.command()(model_options(lambda **kw: None))
+    shown = {p.name: p.default for p in cmd.params}
+    veh, road, num = Vehicle(), HumpField(), Numerics()
+    for f in dataclasses.fields(Vehicle):
+        if f.name != "stop_table":
+            assert shown[f.name] == getattr(veh, f.name), f.name
+    assert (shown["hump_height"], shown["hump_length"], shown["gap"]) == (road.h, road.S1, road.S2)
+    for f in dataclasses.fields(Numerics):
+        assert shown[f.name] == getattr(num, f.name), f.name
 
 
 def test_registry_is_a_leaf():

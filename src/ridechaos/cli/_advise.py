@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
-import numpy as np
 
 from ridechaos.analysis._names import MAP_PARAMETERS
 from ridechaos.io._files import check_writable, write_text
@@ -15,6 +15,9 @@ from ridechaos.units import kmh_to_ms
 from ._common import Progress, exact_kmh, kmh_grid
 from ._common import clean_json as _clean
 from ._options import with_model
+
+if TYPE_CHECKING:  # annotations only: imported where used
+    import numpy as np
 
 
 @click.command()
@@ -85,6 +88,8 @@ def advise(vehicle, road, numerics, v_from, v_to, step, max_total, max_travel, m
 
 
 def _values(text: str) -> np.ndarray:
+    import numpy as np
+
     try:
         if ":" in text:
             lo, hi, st = (float(x) for x in text.split(":"))

@@ -7,11 +7,14 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
-import numpy as np
 
 from ridechaos.io._files import atomic_path, write_text
+
+if TYPE_CHECKING:  # annotations only: imported where used
+    import numpy as np
 
 
 class Progress:
@@ -49,6 +52,8 @@ def write_regions(rows: list[dict], folder: Path, stem: str = "regions") -> list
 
 def kmh_grid(lo: float, hi: float, step: float) -> np.ndarray:
     """Speeds from ``lo`` to ``hi`` km/h every ``step`` (both ends included when on the grid)."""
+    import numpy as np
+
     for name, v in (("--from", lo), ("--to", hi), ("--step", step)):
         if not (math.isfinite(v) and v > 0):
             raise click.BadParameter(f"must be a speed > 0 km/h, got {v}", param_hint=name)
@@ -64,6 +69,8 @@ def kmh_grid(lo: float, hi: float, step: float) -> np.ndarray:
 def exact_kmh(ds, speeds_kmh):
     """``ds`` with its ``speed_kmh`` coordinate set to the grid's own decimal values (the
     conversion m/s -> km/h would give 30.000000000000004 for 30)."""
+    import numpy as np
+
     values = np.asarray(speeds_kmh, dtype=float)
     if ds.sizes["speed"] != values.size:
         return ds
@@ -86,6 +93,8 @@ def _decimals(x: float) -> int:
 
 def clean_json(obj):
     """``obj`` with NumPy scalars made plain and non-finite floats made ``None`` (strict JSON)."""
+    import numpy as np
+
     if isinstance(obj, dict):
         return {k: clean_json(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):

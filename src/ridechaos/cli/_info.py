@@ -10,7 +10,6 @@ import click
 
 from ridechaos.integrate import Numerics
 from ridechaos.model import Vehicle
-from ridechaos.road import HumpField
 
 from ._options import _VEHICLE_HELP
 
@@ -65,6 +64,8 @@ def _toml_value(v):
 
 def defaults_toml() -> str:
     """A complete, commented config file with every model default."""
+    from ridechaos.road import HumpField
+
     lines = ["# ridechaos configuration: use with --config FILE.toml on any command.",
              "# Flags on the command line override these values. SI units.", "", "[vehicle]"]
     veh = Vehicle()

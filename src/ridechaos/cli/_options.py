@@ -7,12 +7,16 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from typing import TYPE_CHECKING
 
 import click
 
 from ridechaos.integrate import Numerics
 from ridechaos.model import FORCE_LAWS, Vehicle
-from ridechaos.road import HumpField
+from ridechaos.road._defaults import HUMP_GAP, HUMP_HEIGHT, HUMP_LENGTH
+
+if TYPE_CHECKING:  # annotations only: imported where used
+    from ridechaos.road import HumpField
 
 _VEHICLE_HELP = {
     "m_b": "sprung (body) mass [kg]", "J": "pitch inertia [kg m^2]",
@@ -77,13 +81,13 @@ def take_vehicle(kwargs: dict) -> Vehicle:
 
 
 def road_options(f):
-    d = HumpField()
+    # the defaults as plain numbers: a --help imports no numpy (HumpField's defaults are these)
     opts = [
-        click.option("--hump-height", type=float, default=d.h, show_default=True,
+        click.option("--hump-height", type=float, default=HUMP_HEIGHT, show_default=True,
                      help="hump height h [m]"),
-        click.option("--hump-length", type=float, default=d.S1, show_default=True,
+        click.option("--hump-length", type=float, default=HUMP_LENGTH, show_default=True,
                      help="hump length S1 [m]"),
-        click.option("--gap", type=float, default=d.S2, show_default=True,
+        click.option("--gap", type=float, default=HUMP_GAP, show_default=True,
                      help="flat road between humps S2 [m]"),
         click.option("--ramp", type=float, default=None,
                      help="ramp length a [m], 0 < a <= S1/2  [default: S1/4]"),
@@ -124,6 +128,8 @@ def model_options(f):
 
 def take_model(kwargs: dict) -> tuple[Vehicle, HumpField, Numerics]:
     """Build (and so validate) the model from the flags; remove them from ``kwargs``."""
+    from ridechaos.road import HumpField
+
     vehicle = take_vehicle(kwargs)
     road_text = kwargs.pop("road_text", None)
     shape = {k: kwargs.pop(k) for k in ("hump_height", "hump_length", "gap", "ramp")}

@@ -8,7 +8,6 @@ import math
 from pathlib import Path
 
 import click
-import numpy as np
 
 from ridechaos.io._files import check_writable
 from ridechaos.model import STATE_NAMES
@@ -21,6 +20,8 @@ PROFILES = ("constant", "accelerate", "decelerate", "ramp", "table")
 
 def _read_table(path: str):
     """A CSV of ``t,v`` rows: time in s and speed in km/h (a header line is allowed)."""
+    import numpy as np
+
     from ridechaos.speed import SpeedTable
 
     rows = []
@@ -82,6 +83,8 @@ def simulate(vehicle, road, numerics, speed, profile, k, lead_in, ramp_from, ram
     At constant speed the section is y(nT), T = (S1 + S2)/v, for n = ceil(transient/T), ...;
     for a profile it is the state each time the front axle reaches a hump start.
     """
+    import numpy as np
+
     from ridechaos.integrate import simulate_history, simulate_pass
     from ridechaos.io import jsonable, section_json
 

@@ -6,7 +6,6 @@ import shutil
 from pathlib import Path
 
 import click
-import numpy as np
 
 from ridechaos.analysis._names import MODES
 from ridechaos.units import kmh_to_ms
@@ -19,6 +18,8 @@ def run_sweep(vehicle, road, numerics, speeds_kmh, mode, progress=True, label="s
               store=None, chunk=512, resume=False, client=None):  # fmt: skip
     """A classified constant-speed sweep with a progress bar (mode independent/up/down);
     chunked into ``store`` (resumable, optionally on a Dask ``client``) when a store is given."""
+    import numpy as np
+
     from ridechaos.analysis import constant_sweep
     from ridechaos.distributed import chunked_sweep
 

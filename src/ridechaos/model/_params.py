@@ -5,10 +5,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ridechaos.model import _layout as L
+
+# numpy is imported where it is used: the dataclasses (and every command's --help, which reads
+# their defaults) need none
+if TYPE_CHECKING:
+    import numpy as np
 
 FORCE_LAWS = ("preloaded", "equilibrium", "linear")
 
@@ -91,8 +95,9 @@ class Vehicle:
         xs = [r[0] for r in table]
         fs = [r[1] for r in table]
         ok = 2 <= len(table) <= L.N_STOP_KNOTS and all(len(r) == 2 for r in table)
-        ok = ok and xs[0] == 0.0 and fs[0] == 0.0 and all(np.isfinite(xs + fs))
-        ok = ok and bool(np.all(np.diff(xs) > 0)) and bool(np.all(np.diff(fs) >= 0))
+        ok = ok and xs[0] == 0.0 and fs[0] == 0.0 and all(math.isfinite(v) for v in xs + fs)
+        ok = ok and all(b > a for a, b in zip(xs, xs[1:], strict=False))
+        ok = ok and all(b >= a for a, b in zip(fs, fs[1:], strict=False))
         if not ok:
             raise ValueError(f"stop_table must be 2 to {L.N_STOP_KNOTS} (compression m, force N) "
                              "rows from (0, 0), compressions increasing, forces not decreasing")
@@ -165,6 +170,8 @@ class Vehicle:
 
     def pack(self, active: ActiveForces | None = None) -> np.ndarray:
         """The flat parameter vector, shape ``(N_PARAM,)``, that the kernels read."""
+        import numpy as np
+
         p = np.zeros(L.N_PARAM)
         for i, name in enumerate(L.PHYSICAL):
             p[i] = float(getattr(self, name))
@@ -190,6 +197,7 @@ def stop_knots(table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The stop table as the kernel reads it: ``N_STOP_KNOTS`` compressions, forces and
     shape-preserving slopes (Fritsch-Carlson PCHIP, via SciPy); a shorter table is extended
     along its last secant, which the kernel also uses beyond the last knot."""
+    import numpy as np
     from scipy.interpolate import PchipInterpolator
 
     x = np.array([r[0] for r in table], dtype=float)
@@ -204,6 +212,12 @@ def stop_knots(table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         f = np.concatenate([f, f[-1] + last * dx * np.arange(1, n_more + 1)])
         m = np.concatenate([m, np.full(n_more, last)])
     return x, f, m
+
+
+def _zero_gains():
+    import numpy as np
+
+    return np.zeros((2, L.N_STATE))
 
 
 @dataclass(frozen=True)
@@ -221,9 +235,11 @@ class ActiveForces:
         Rows for the front and rear actuator, columns in the state order ``STATE_NAMES``.
     """
 
-    gains: np.ndarray = field(default_factory=lambda: np.zeros((2, L.N_STATE)))
+    gains: np.ndarray = field(default_factory=_zero_gains)
 
     def __post_init__(self) -> None:
+        import numpy as np
+
         g = np.asarray(self.gains, dtype=float)
         if g.shape != (2, L.N_STATE):
             raise ValueError(f"active-force gains must have shape (2, 8), got {g.shape}")

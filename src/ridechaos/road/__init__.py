@@ -7,34 +7,19 @@ enveloping filter. The Numba functions ``road_piece`` and ``next_corner`` load o
 """
 
 from ridechaos._lazy import lazy
-from ridechaos.road._envelope import ENVELOPES, Tyre, envelope, moving_average, rigid_disc, tandem_cam
-from ridechaos.road._humps import HumpField
-from ridechaos.road._periodic import PeriodicRoad, periodic_humps, periodic_preset
-from ridechaos.road._profile import RoadProfile
-from ridechaos.road._shapes import (
-                                    ISO_CLASSES,
-                                    PRESET_HELP,
-                                    PRESETS,
-                                    SHAPES,
-                                    from_crg,
-                                    from_csv,
-                                    hump_shape,
-                                    humps,
-                                    iso8608,
-                                    iso8608_gd,
-                                    join,
-                                    make_road,
-                                    parse_road,
-                                    preset,
-)
 
-__getattr__, __dir__, _names = lazy(__name__, {
-    "road_piece": "ridechaos.road._pieces",
-    "next_corner": "ridechaos.road._pieces",
-})  # fmt: skip
-
-__all__ = ["HumpField", "RoadProfile", "PeriodicRoad", "periodic_humps", "periodic_preset",
-           "Tyre", "ENVELOPES", "ISO_CLASSES", "PRESETS",
-           "PRESET_HELP", "SHAPES", "envelope", "from_crg", "from_csv", "hump_shape", "humps", "iso8608",
-           "iso8608_gd", "join", "make_road", "moving_average", "parse_road", "preset", "rigid_disc",
-           "tandem_cam", *_names]
+# every name loads its module on first use: the command line's --help (which reads only the
+# numpy-free defaults in ``_defaults``) then imports no numpy
+_WHERE = {
+    "ridechaos.road._envelope": ("ENVELOPES", "Tyre", "envelope", "moving_average", "rigid_disc",
+                                 "tandem_cam"),
+    "ridechaos.road._humps": ("HumpField",),
+    "ridechaos.road._periodic": ("PeriodicRoad", "periodic_humps", "periodic_preset"),
+    "ridechaos.road._profile": ("RoadProfile",),
+    "ridechaos.road._shapes": ("ISO_CLASSES", "PRESET_HELP", "PRESETS", "SHAPES", "from_crg",
+                               "from_csv", "hump_shape", "humps", "iso8608", "iso8608_gd", "join",
+                               "make_road", "parse_road", "preset"),
+    "ridechaos.road._pieces": ("road_piece", "next_corner"),
+}  # fmt: skip
+__getattr__, __dir__, __all__ = lazy(__name__, {
+    name: module for module, names in _WHERE.items() for name in names})  # fmt: skip

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridechaos.road._defaults import HUMP_GAP, HUMP_HEIGHT, HUMP_LENGTH
+
 _TABLES: dict = {}  # (road, steps per period, wheelbase) -> strobe table
 
 
@@ -37,9 +39,9 @@ class HumpField:
         first hump's start.
     """
 
-    h: float = 0.015
-    S1: float = 0.5
-    S2: float = 0.5
+    h: float = HUMP_HEIGHT
+    S1: float = HUMP_LENGTH
+    S2: float = HUMP_GAP
     a: float | None = None
     n_humps: int | None = None
     start: float = 0.0
