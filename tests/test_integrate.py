@@ -206,3 +206,40 @@ def test_bad_numerics_raise():
         rc.Numerics(periods=0)
     with pytest.raises(ValueError, match="speeds must be > 0 and at most"):
         rc.strobe_sweep([-1.0])
+
+
+def test_common_path_kernel_is_the_general_kernel(monkeypatch):
+    """The paper's model runs a kernel compiled for the common path alone (``general=None``:
+    exponents 1.25 / 1.5, no active forces or stops); it must be the general kernel's path,
+    bit for bit: sections, states, exponents and the Lyapunov spectrum."""
+    import ridechaos.integrate._api as api
+    import ridechaos.integrate._strobe as strobe
+    from ridechaos.analysis import halfcar_spectrum
+
+    v = rc.kmh_to_ms(np.array([31.0, 54.2, 97.0]))
+    num = rc.Numerics(transient=2.0, periods=6)
+
+    def forced(kernel, seen):
+        def call(*args):
+            seen.append(args[-1])
+            return kernel(*args[:-1], True)
+
+        return call
+
+    for lyap in (False, True):
+        common = api.run_strobe(v, rc.Vehicle(), numerics=num, lyapunov=lyap)
+        seen = []
+        with monkeypatch.context() as m:
+            m.setattr(api, "strobe_kernel", forced(strobe.strobe_kernel, seen))
+            general = api.run_strobe(v, rc.Vehicle(), numerics=num, lyapunov=lyap)
+        assert seen == [None]
+        for a, b in zip(common, general, strict=True):
+            np.testing.assert_array_equal(a, b)
+    spec = halfcar_spectrum(v[1], rc.Vehicle(), numerics=num)
+    seen = []
+    with monkeypatch.context() as m:
+        m.setattr(strobe, "spectrum_kernel", forced(strobe.spectrum_kernel, seen))
+        spec_general = halfcar_spectrum(v[1], rc.Vehicle(), numerics=num)
+    assert seen == [None]
+    np.testing.assert_array_equal(spec[0], spec_general[0])
+    np.testing.assert_array_equal(spec[1], spec_general[1])

@@ -264,6 +264,13 @@ MUTANTS = [
     Mutant("M64", "integrate", "model/_equations.py",
            "    vp_f = vp_f if on_f else 0.0\n", "    vp_f = vp_f\n",
            "Lyapunov tangent: a lifted front tyre keeps its stiffness in the tangent"),
+    Mutant("M65", "integrate", "integrate/_strobe.py", "                    if lyap:\n",
+           "                    if False:\n",
+           "common-path kernel: the Lyapunov tangent is never advanced"),
+    Mutant("M66", "integrate", "integrate/_api.py",
+           "                      None if fast and not act else True)",
+           "                      None)",
+           "every vehicle runs the common path: other exponents, stops and active forces ignored"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
 ]  # fmt: skip

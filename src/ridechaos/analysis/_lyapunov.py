@@ -108,7 +108,8 @@ def halfcar_spectrum(speed: float, vehicle=None, road=None, numerics=None, y0=No
     logs = np.full((numerics.periods, 8), np.nan)
     status = spectrum_kernel(y, float(speed), p[0], fast, act, tab["frac"], tab["zf"], tab["sf"],
                              tab["zr"], tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0,
-                             numerics.periods, SHADOW_SCALE, 1e-6, logs)  # fmt: skip
+                             numerics.periods, SHADOW_SCALE, 1e-6, logs,
+                             None if fast and not act else True)  # fmt: skip
     if status != 0:
         return np.full(8, np.nan), logs
     rows = np.all(np.isfinite(logs), axis=1)

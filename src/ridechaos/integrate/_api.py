@@ -197,8 +197,8 @@ def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Nu
     with threads_for(-(-m // W)):
         strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
                       tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
-                      bool(lyapunov), SHADOW_SCALE, section, final, status,
-                      stretch)  # fmt: skip
+                      bool(lyapunov), SHADOW_SCALE, section, final, status, stretch,
+                      None if fast and not act else True)  # fmt: skip
     return [(section[w], final[w], status[w], np.ascontiguousarray(n0[:, w]), stretch[w])
             for w in range(k)]  # fmt: skip
 

@@ -137,7 +137,7 @@ def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
 
 @nb.njit(fastmath=CONTRACT, parallel=True, cache=True, nogil=True)
 def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0,
-                  n_rec, lyap, scale, section, final, status, stretch):  # fmt: skip
+                  n_rec, lyap, scale, section, final, status, stretch, general):  # fmt: skip
     """Integrate ``M`` trajectories at constant speed; keep ``y(nT)`` for
     ``n0[i, w] <= n < n0[i, w] + n_rec`` in each of ``K`` windows ``w``.
 
@@ -166,6 +166,10 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
     status : (K, M) out, 0 ok, 1 diverged (by the window's last sample).
     stretch : (K, M, n_rec) out with ``lyap``: log of the tangent's growth over the period that
         ends at each sample.
+    general : None for a kernel with the common path alone (``fast and not act``, which the
+        caller guarantees): Numba prunes a branch on ``is None`` by the argument's type, so
+        the general path's functions are not compiled at all (the first run of the paper's
+        model compiles only what it runs). True: every path.
     """
     m_total = v.shape[0]
     per_block = W
@@ -226,7 +230,15 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
                 zr2 = zr1 + slope_r * (0.5 * dsk)
                 zf4 = zf1 + slope_f * dsk
                 zr4 = zr1 + slope_r * dsk
-                if lyap and fast and not act:
+                if general is None:  # (pruned by type: see the docstring)
+                    if lyap:
+                        _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk,
+                                               True, False, slope_f, slope_r, zf1, zf2, zf4, zr1,
+                                               zr2, zr4, n_adv)  # fmt: skip
+                    else:
+                        _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
+                                       zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
+                elif lyap and fast and not act:
                     _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk, True,
                                            False, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
                                            n_adv)  # fmt: skip
@@ -269,13 +281,14 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
 
 @nb.njit(fastmath=CONTRACT, cache=True)
 def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0, n_rec,
-                    scale, d0, logs):  # fmt: skip
+                    scale, d0, logs, general):  # fmt: skip
     """Full Lyapunov spectrum of one constant-speed trajectory by 8 shadow lanes.
 
     Lane 0 carries the trajectory, lanes 1-8 shadows ``d0`` away along orthonormal directions
     (norm scaled by ``scale``). After every period the separations are re-orthonormalised by
     QR and the logs of ``|R_ii| / d0`` are written to ``logs[m, i]`` for the periods ending at
-    the recorded samples ``m = n - n0``. Returns the status (0 ok, 1 diverged).
+    the recorded samples ``m = n - n0``. Returns the status (0 ok, 1 diverged). ``general``: as
+    in ``strobe_kernel`` (None: the common path alone is compiled).
     """
     n_sub = frac.shape[0]
     pb = np.empty((L.N_PARAM, W))
@@ -299,7 +312,7 @@ def spectrum_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n
             fk = frac[k]
             slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4 = _road_stage(
                 k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh)  # fmt: skip
-            if fast and not act:
+            if general is None or (fast and not act):
                 _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
                                zf1, zf2, zf4, zr1, zr2, zr4, nl)  # fmt: skip
             else:
