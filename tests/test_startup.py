@@ -158,9 +158,9 @@ def test_ctrl_c_leaves_only_complete_files(tmp_path):
 
 
 def test_kernels_compiled_ahead_are_the_ones_the_calls_use():
-    """The reproduction compiles the orbit and pass kernels in a thread without running them;
-    that is only worth it when the compiled signature is the one the real call dispatches to
-    (a call with other argument types would compile again)."""
+    """The reproduction compiles the orbit, pass and constant-speed kernels in a thread without
+    running them; that is only worth it when the compiled signature is the one the real call
+    dispatches to (a call with other argument types would compile again)."""
     import ridechaos as rc
     from ridechaos.analysis import HalfCarMap, halfcar_orbits
     from ridechaos.integrate._api import compile_pass_kernel
@@ -179,6 +179,15 @@ def test_kernels_compiled_ahead_are_the_ones_the_calls_use():
     before = set(pass_kernel.signatures)
     rc.simulate_pass(profile, numerics=short)
     assert set(pass_kernel.signatures) == before
+    from ridechaos.analysis import constant_sweep
+    from ridechaos.integrate._api import compile_strobe_kernel
+    from ridechaos.integrate._strobe import strobe_kernel
+
+    for veh in (rc.Vehicle(), rc.Vehicle(force_law="linear")):  # common and general path
+        compile_strobe_kernel(veh, numerics=short)
+        before = set(strobe_kernel.signatures)
+        constant_sweep(rc.kmh_to_ms(np.array([45.0, 70.0])), veh, numerics=short)
+        assert set(strobe_kernel.signatures) == before
     # a failure in the background is dropped: the kernel then compiles at its first call
     bg = _Background(lambda: 1 / 0)
     bg.start_on_first(lambda n, m: None)(1, 1)

@@ -157,6 +157,41 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
                               active, lyapunov)[0]  # fmt: skip
 
 
+def _strobe_args(v, vehicles, road, numerics, runs, y0, active, lyapunov) -> tuple:
+    """The constant-speed kernel's arguments (its outputs allocated), for speeds ``v`` (m/s,
+    checked) and the windows ``runs``."""
+    m = v.size
+    p, fast, act = _pack_vehicles(vehicles, m, active)
+    wheelbase = p[:, 4] + p[:, 5]
+    if np.ptp(wheelbase) != 0:
+        raise ValueError("all vehicles of one constant-speed batch must share the wheelbase")
+    y = _check_y0(y0, m)
+    lp = road.period
+    n0 = np.array([[r.first_period(lp / vi) for r in runs] for vi in v], dtype=np.int64)
+    tab = road.strobe_table(numerics.steps_per_period, float(wheelbase[0]))
+    nh = -1 if road.n_humps is None else int(road.n_humps)
+    k = len(runs)
+    section = np.full((k, m, numerics.periods, 8), np.nan)
+    final = np.full((k, m, 8), np.nan)
+    status = np.zeros((k, m), dtype=np.int8)
+    stretch = np.full((k, m, numerics.periods), np.nan)
+    return (y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"], tab["sr"],
+            tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods, bool(lyapunov),
+            SHADOW_SCALE, section, final, status, stretch,
+            None if fast and not act else True)  # fmt: skip
+
+
+def compile_strobe_kernel(vehicle=Vehicle(), road=HumpField(), numerics=Numerics(),
+                          active=None, lyapunov=True) -> None:  # fmt: skip
+    """Compile (or load) the constant-speed kernel for this model's path (common or general)
+    without running it: a caller can do it in a thread while another kernel runs."""
+    import numba
+
+    v = np.array([10.0])  # any speed: only the types matter
+    args = _strobe_args(v, vehicle, road, numerics, [numerics], None, active, lyapunov)
+    strobe_kernel.compile(tuple(numba.typeof(a) for a in args))
+
+
 def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics(),
                        transients=(60.0,), y0=None, active: ActiveForces | None = None,
                        lyapunov: bool = False) -> list:  # fmt: skip
@@ -177,28 +212,13 @@ def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Nu
     runs = [numerics.replace(transient=float(t)) for t in transients]
     if not runs:
         raise ValueError("need at least one transient")
-    m = v.size
-    p, fast, act = _pack_vehicles(vehicles, m, active)
-    wheelbase = p[:, 4] + p[:, 5]
-    if np.ptp(wheelbase) != 0:
-        raise ValueError("all vehicles of one constant-speed batch must share the wheelbase")
-    y = _check_y0(y0, m)
-    lp = road.period
     longest = max(runs, key=lambda r: r.transient)
-    check_sweep_work(v, road, longest, lyapunov, f"this run of {m} speed(s)")
-    n0 = np.array([[r.first_period(lp / vi) for r in runs] for vi in v], dtype=np.int64)
-    tab = road.strobe_table(numerics.steps_per_period, float(wheelbase[0]))
-    nh = -1 if road.n_humps is None else int(road.n_humps)
+    check_sweep_work(v, road, longest, lyapunov, f"this run of {v.size} speed(s)")
+    args = _strobe_args(v, vehicles, road, numerics, runs, y0, active, lyapunov)
+    with threads_for(-(-v.size // W)):
+        strobe_kernel(*args)
+    n0, section, final, status, stretch = args[14], *args[18:22]
     k = len(runs)
-    section = np.full((k, m, numerics.periods, 8), np.nan)
-    final = np.full((k, m, 8), np.nan)
-    status = np.zeros((k, m), dtype=np.int8)
-    stretch = np.full((k, m, numerics.periods), np.nan)
-    with threads_for(-(-m // W)):
-        strobe_kernel(y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"],
-                      tab["sr"], tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods,
-                      bool(lyapunov), SHADOW_SCALE, section, final, status, stretch,
-                      None if fast and not act else True)  # fmt: skip
     return [(section[w], final[w], status[w], np.ascontiguousarray(n0[:, w]), stretch[w])
             for w in range(k)]  # fmt: skip
 

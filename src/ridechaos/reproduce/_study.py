@@ -76,12 +76,13 @@ def _stage(progress, label, total):
 
 
 def _compile_ahead(vehicle, road, numerics):
-    """Compile (or load) the kernels the run needs after its first sweep: the orbit kernel
-    without running it, and the one-trajectory kernels (time history, Lyapunov spectrum, the
+    """Compile (or load) the kernels the run needs after its first sweep: the orbit, pass and
+    constant-speed kernels (the sensitivity's other force laws take its general path) without
+    running them, and the one-trajectory kernels (time history, Lyapunov spectrum, the
     classifier's linearisation) on a few periods; none of these uses the thread pool."""
     from ridechaos.analysis import default_floor, halfcar_spectrum
     from ridechaos.integrate import simulate_history
-    from ridechaos.integrate._api import compile_pass_kernel
+    from ridechaos.integrate._api import compile_pass_kernel, compile_strobe_kernel
 
     HalfCarMap(vehicle, road, numerics).compile()
     tiny = numerics.replace(transient=0.0, periods=2)
@@ -90,6 +91,8 @@ def _compile_ahead(vehicle, road, numerics):
     simulate_history(v, vehicle, road, tiny, decimate=max(1, numerics.steps_per_period // 32))
     default_floor(vehicle)
     compile_pass_kernel(PaperPass("decelerate"), vehicle, road, numerics)
+    for _, _, veh, rd, num in _variations(vehicle, road, numerics):
+        compile_strobe_kernel(veh, rd, num)  # (a signature compiled already returns at once)
 
 
 class _Background:
