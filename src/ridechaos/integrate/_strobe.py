@@ -135,6 +135,117 @@ def _road_stage(k, n, frac, zf, sf, zr, sr, foff, roff, ds, nh):
             zr1, zr1 + slope_r * (0.5 * dsk), zr1 + slope_r * dsk)  # fmt: skip
 
 
+@nb.njit(fastmath=CONTRACT, cache=True, nogil=True)
+def _strobe_block(b, y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0, n_rec,
+                  lyap, scale, section, final, status, stretch, general):  # fmt: skip
+    """Block ``b`` of ``strobe_kernel`` (its lanes ``b W ...``). A function of its own, called
+    in the kernel's parallel loop: Numba's parallel passes then see a loop of one call instead
+    of this body, which they took most of the kernel's compile on."""
+    m_total = v.shape[0]
+    per_block = W
+    n_sub = frac.shape[0]
+    n_win = n0.shape[1]
+    pb = np.empty((L.N_PARAM, W))
+    y = np.empty((L.N_STATE, W))
+    tv = np.empty((L.N_STATE, W))
+    vv = np.empty(W)
+    dtl = np.empty(W)
+    first = np.empty((n_win, W), dtype=np.int64)
+    alive = np.ones(W, dtype=np.bool_)
+    n_last = 0
+    # lanes [0, u) carry this block's u trajectories (with lyap, each with its tangent)
+    u = min(per_block, m_total - b * per_block)
+    nl = u
+    # advance whole vector steps (see VECTOR_LANES)
+    n_adv = -(-nl // VECTOR_LANES) * VECTOR_LANES
+    for j in range(W):
+        idx = b * per_block + min(j, u - 1)
+        for q in range(L.N_PARAM):
+            pb[q, j] = p[idx, q]
+        for q in range(L.N_STATE):
+            y[q, j] = y0[idx, q]
+            tv[q, j] = scale[q] / math.sqrt(L.N_STATE)
+        vv[j] = v[idx]
+        dtl[j] = ds / v[idx]
+        for w in range(n_win):
+            first[w, j] = n0[idx, w]
+            n_last = max(n_last, n0[idx, w] + n_rec - 1)
+    for n in range(n_last + 1):
+        for w in range(n_win):
+            for j in range(u):
+                idx = b * per_block + j
+                m = n - first[w, j]
+                if idx < m_total and 0 <= m < n_rec:
+                    for q in range(L.N_STATE):
+                        section[w, idx, m, q] = y[q, j] if alive[j] else np.nan
+                    if m == n_rec - 1:
+                        for q in range(L.N_STATE):
+                            final[w, idx, q] = y[q, j] if alive[j] else np.nan
+                        status[w, idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
+        if n == n_last:
+            break
+        for k in range(n_sub):
+            fk = frac[k]
+            fa = _on_field(n + foff[k], nh)
+            ra = _on_field(n + roff[k], nh)
+            dsk = fk * ds
+            slope_f = fa * sf[k]
+            slope_r = ra * sr[k]
+            zf1 = fa * zf[k]
+            zr1 = ra * zr[k]
+            zf2 = zf1 + slope_f * (0.5 * dsk)
+            zr2 = zr1 + slope_r * (0.5 * dsk)
+            zf4 = zf1 + slope_f * dsk
+            zr4 = zr1 + slope_r * dsk
+            if general is None:  # (pruned by type: see the docstring)
+                if lyap:
+                    _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk,
+                                           True, False, slope_f, slope_r, zf1, zf2, zf4, zr1,
+                                           zr2, zr4, n_adv)  # fmt: skip
+                else:
+                    _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
+                                   zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
+            elif lyap and fast and not act:
+                _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk, True,
+                                       False, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
+                                       n_adv)  # fmt: skip
+            elif lyap:
+                _advance_lanes_tangent_called(pb, y, tv, vv, dtl, fk, fast, act, slope_f,
+                                              slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
+                                              n_adv)  # fmt: skip
+            elif fast and not act:  # the common case, with constant flags: vectorises
+                _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
+                               zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
+            else:
+                _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
+                               zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
+        for j in range(nl):
+            if alive[j] and out_of_range(pb, j, y[0, j], y[2, j], y[4, j], y[6, j]):
+                alive[j] = False
+                for q in range(L.N_STATE):
+                    y[q, j] = 0.0
+        if lyap:
+            for j in range(u):
+                dist = 0.0
+                for q in range(L.N_STATE):
+                    dq = tv[q, j] / scale[q]
+                    dist += dq * dq
+                dist = math.sqrt(dist)
+                idx = b * per_block + j
+                good = alive[j] and 0.0 < dist < math.inf
+                for w in range(n_win):
+                    m = n + 1 - first[w, j]
+                    if idx < m_total and 0 <= m < n_rec:
+                        stretch[w, idx, m] = math.log(dist) if good else np.nan
+                if good:
+                    f = 1.0 / dist
+                    for q in range(L.N_STATE):
+                        tv[q, j] *= f
+                else:  # restart a lost tangent (a diverged lane's is never read again)
+                    for q in range(L.N_STATE):
+                        tv[q, j] = scale[q] / math.sqrt(L.N_STATE)
+
+
 @nb.njit(fastmath=CONTRACT, parallel=True, cache=True, nogil=True)
 def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh, n0,
                   n_rec, lyap, scale, section, final, status, stretch, general):  # fmt: skip
@@ -172,111 +283,11 @@ def strobe_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, nh,
         model compiles only what it runs). True: every path.
     """
     m_total = v.shape[0]
-    per_block = W
-    n_blocks = (m_total + per_block - 1) // per_block
-    n_sub = frac.shape[0]
-    n_win = n0.shape[1]
+    n_blocks = (m_total + W - 1) // W
     for i_block in nb.prange(n_blocks):
-        b = _paired(i_block, n_blocks)
-        pb = np.empty((L.N_PARAM, W))
-        y = np.empty((L.N_STATE, W))
-        tv = np.empty((L.N_STATE, W))
-        vv = np.empty(W)
-        dtl = np.empty(W)
-        first = np.empty((n_win, W), dtype=np.int64)
-        alive = np.ones(W, dtype=np.bool_)
-        n_last = 0
-        # lanes [0, u) carry this block's u trajectories (with lyap, each with its tangent)
-        u = min(per_block, m_total - b * per_block)
-        nl = u
-        # advance whole vector steps (see VECTOR_LANES)
-        n_adv = -(-nl // VECTOR_LANES) * VECTOR_LANES
-        for j in range(W):
-            idx = b * per_block + min(j, u - 1)
-            for q in range(L.N_PARAM):
-                pb[q, j] = p[idx, q]
-            for q in range(L.N_STATE):
-                y[q, j] = y0[idx, q]
-                tv[q, j] = scale[q] / math.sqrt(L.N_STATE)
-            vv[j] = v[idx]
-            dtl[j] = ds / v[idx]
-            for w in range(n_win):
-                first[w, j] = n0[idx, w]
-                n_last = max(n_last, n0[idx, w] + n_rec - 1)
-        for n in range(n_last + 1):
-            for w in range(n_win):
-                for j in range(u):
-                    idx = b * per_block + j
-                    m = n - first[w, j]
-                    if idx < m_total and 0 <= m < n_rec:
-                        for q in range(L.N_STATE):
-                            section[w, idx, m, q] = y[q, j] if alive[j] else np.nan
-                        if m == n_rec - 1:
-                            for q in range(L.N_STATE):
-                                final[w, idx, q] = y[q, j] if alive[j] else np.nan
-                            status[w, idx] = STATUS_OK if alive[j] else STATUS_DIVERGED
-            if n == n_last:
-                break
-            for k in range(n_sub):
-                fk = frac[k]
-                fa = _on_field(n + foff[k], nh)
-                ra = _on_field(n + roff[k], nh)
-                dsk = fk * ds
-                slope_f = fa * sf[k]
-                slope_r = ra * sr[k]
-                zf1 = fa * zf[k]
-                zr1 = ra * zr[k]
-                zf2 = zf1 + slope_f * (0.5 * dsk)
-                zr2 = zr1 + slope_r * (0.5 * dsk)
-                zf4 = zf1 + slope_f * dsk
-                zr4 = zr1 + slope_r * dsk
-                if general is None:  # (pruned by type: see the docstring)
-                    if lyap:
-                        _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk,
-                                               True, False, slope_f, slope_r, zf1, zf2, zf4, zr1,
-                                               zr2, zr4, n_adv)  # fmt: skip
-                    else:
-                        _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
-                                       zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
-                elif lyap and fast and not act:
-                    _advance_lanes_tangent(accelerations_tangent, pb, y, tv, vv, dtl, fk, True,
-                                           False, slope_f, slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
-                                           n_adv)  # fmt: skip
-                elif lyap:
-                    _advance_lanes_tangent_called(pb, y, tv, vv, dtl, fk, fast, act, slope_f,
-                                                  slope_r, zf1, zf2, zf4, zr1, zr2, zr4,
-                                                  n_adv)  # fmt: skip
-                elif fast and not act:  # the common case, with constant flags: vectorises
-                    _advance_lanes(pb, y, vv, dtl, fk, True, False, slope_f, slope_r,
-                                   zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
-                else:
-                    _advance_lanes(pb, y, vv, dtl, fk, fast, act, slope_f, slope_r,
-                                   zf1, zf2, zf4, zr1, zr2, zr4, n_adv)  # fmt: skip
-            for j in range(nl):
-                if alive[j] and out_of_range(pb, j, y[0, j], y[2, j], y[4, j], y[6, j]):
-                    alive[j] = False
-                    for q in range(L.N_STATE):
-                        y[q, j] = 0.0
-            if lyap:
-                for j in range(u):
-                    dist = 0.0
-                    for q in range(L.N_STATE):
-                        dq = tv[q, j] / scale[q]
-                        dist += dq * dq
-                    dist = math.sqrt(dist)
-                    idx = b * per_block + j
-                    good = alive[j] and 0.0 < dist < math.inf
-                    for w in range(n_win):
-                        m = n + 1 - first[w, j]
-                        if idx < m_total and 0 <= m < n_rec:
-                            stretch[w, idx, m] = math.log(dist) if good else np.nan
-                    if good:
-                        f = 1.0 / dist
-                        for q in range(L.N_STATE):
-                            tv[q, j] *= f
-                    else:  # restart a lost tangent (a diverged lane's is never read again)
-                        for q in range(L.N_STATE):
-                            tv[q, j] = scale[q] / math.sqrt(L.N_STATE)
+        _strobe_block(_paired(i_block, n_blocks), y0, v, p, fast, act, frac, zf, sf, zr, sr,
+                      foff, roff, ds, nh, n0, n_rec, lyap, scale, section, final, status,
+                      stretch, general)  # fmt: skip
 
 
 @nb.njit(fastmath=CONTRACT, cache=True)

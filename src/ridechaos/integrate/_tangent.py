@@ -107,6 +107,160 @@ def _substep(p, i, fast, act, y, tm, a, b, h, dsk, zf1, slope_f, zr1, slope_r, z
 MAX_SPLITS = 8
 
 
+@nb.njit(fastmath=CONTRACT, cache=True)
+def _orbit_lane(i, y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_base, n_per,
+                split, out_y, out_m, out_tr, out_ev, out_salt, status):  # fmt: skip
+    """Trajectory ``i`` of ``orbit_kernel``. A function of its own, called in the kernel's
+    parallel loop: Numba's parallel passes then see a loop of one call instead of this body,
+    which they took most of the kernel's compile on."""
+    n_sub = frac.shape[0]
+    y = np.empty(8)
+    for q in range(8):
+        y[q] = y0[i, q]
+    tm = np.eye(8)
+    yt = np.empty(8)
+    tt = np.empty((8, 8))
+    ywork = np.empty(8)
+    w = np.empty((9, 8))
+    ks = np.empty((5, 8))
+    d1, d2, d3, d4 = (np.empty((8, 8)), np.empty((8, 8)), np.empty((8, 8)),
+                      np.empty((8, 8)))  # fmt: skip
+    g0 = np.empty(N_SWITCH)
+    g1 = np.empty(N_SWITCH)
+    gw = np.empty(N_SWITCH)
+    da, db, gv, r_prev = np.empty(8), np.empty(8), np.empty(8), np.zeros(8)
+    ys2, yn2 = np.empty(8), np.empty(8)
+    jr2, ks2, dd2 = np.empty((4, 8)), np.empty((4, 8)), np.empty((2, 4, 8))
+    tr = 0.0
+    n_salt = 0
+    ev = np.zeros(6, dtype=np.int64)
+    prev_on_f, prev_on_r, prev_sf, prev_sr = True, True, 0.0, 0.0
+    prev_st_f, prev_st_r = False, False
+    first = True
+    dt = ds / v[i]
+    ok = True
+    for n in range(n_base, n_base + n_per):
+        for k in range(n_sub):
+            fa = 1.0 if n + foff[k] >= 0 else 0.0
+            ra = 1.0 if n + roff[k] >= 0 else 0.0
+            dsk = frac[k] * ds
+            slope_f = fa * sf[k]
+            slope_r = ra * sr[k]
+            zf1 = fa * zf[k]
+            zr1 = ra * zr[k]
+            zfd = slope_f * v[i]
+            zrd = slope_r * v[i]
+            h = frac[k] * dt
+            a = 0.0
+            nsw = 0
+            if split:
+                switch_values(p, i, fast, act, y, zf1, zfd, zr1, zrd, g0)
+            while True:
+                d_tr, on_f, on_r, ddf, ddr = _substep(
+                    p, i, fast, act, y, tm, a, 1.0, h, dsk, zf1, slope_f, zr1, slope_r, zfd,
+                    zrd, nsw > 0, nsw < 0, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                # (side_end as runtime bools, False here and True below: a literal would
+                # make a second signature of _substep to compile)
+                kk = -1
+                c = 1.0
+                if split and nsw < MAX_SPLITS:
+                    switch_values(p, i, fast, act, yt, zf1 + slope_f * dsk, zfd,
+                                  zr1 + slope_r * dsk, zrd, g1)  # fmt: skip
+                    for s in range(N_SWITCH):
+                        if (g0[s] > 0.0) != (g1[s] > 0.0):
+                            cs = _crossing(p, i, fast, act, y, a, 1.0, h, dsk, zf1, slope_f,
+                                           zr1, slope_r, zfd, zrd, nsw > 0, s, g0[s], g1[s],
+                                           gw, ywork, ks)  # fmt: skip
+                            if cs < c:
+                                c, kk = cs, s
+                if kk >= 0:  # cut the step at the first crossing
+                    d_tr, on_f, on_r, ddf, ddr = _substep(
+                        p, i, fast, act, y, tm, a, c, h, dsk, zf1, slope_f, zr1, slope_r,
+                        zfd, zrd, nsw > 0, kk >= 0, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
+                st_f, st_r = stops_engaged(p, i, act, yt)
+                if not first:
+                    ev[0] += prev_on_f and not on_f
+                    ev[1] += prev_on_r and not on_r
+                    ev[2] += (ddf > 0.0) != (prev_sf > 0.0)
+                    ev[3] += (ddr > 0.0) != (prev_sr > 0.0)
+                    ev[4] += st_f and not prev_st_f
+                    ev[5] += st_r and not prev_st_r
+                first = False
+                prev_on_f, prev_on_r, prev_sf, prev_sr = on_f, on_r, ddf, ddr
+                prev_st_f, prev_st_r = st_f, st_r
+                tr += d_tr
+                if nsw > 0 or kk >= 0:
+                    # the sub-step's ends are located crossings, which move with the
+                    # state: the tangent takes their derivative through the discrete
+                    # sub-steps (in the limit of small steps, the saltation matrix
+                    # I + (f+ - f-) grad(g)^T / (dg/dt); I where the field is continuous)
+                    _substep_ends(p, i, fast, act, y, a, c, h, dsk, zf1, slope_f, zr1,
+                                  slope_r, zfd, zrd, nsw > 0, kk >= 0, da, db, jr2, ks2, dd2,
+                                  ys2, yn2)  # fmt: skip
+                    if nsw > 0:  # it started at the previous crossing
+                        for q in range(8):
+                            for cc in range(8):
+                                tt[q, cc] += da[q] * r_prev[cc]
+                    if kk >= 0:  # it ends at this one: g(y(c), c) = 0 fixes dc / dy0
+                        g_c = _switch_gradient(p, i, fast, kk, yt, zf1 + slope_f * (c * dsk),
+                                               zfd, zr1 + slope_r * (c * dsk), zrd,
+                                               slope_f * dsk, slope_r * dsk, gv)  # fmt: skip
+                        den = g_c
+                        for q in range(8):
+                            den += gv[q] * db[q]
+                        for cc in range(8):
+                            acc_c = 0.0
+                            for q in range(8):
+                                acc_c += gv[q] * tt[q, cc]
+                            r_prev[cc] = -acc_c / den
+                        for q in range(8):
+                            for cc in range(8):
+                                tt[q, cc] += db[q] * r_prev[cc]
+                for q in range(8):
+                    y[q] = yt[q]
+                    for cc in range(8):
+                        tm[q, cc] = tt[q, cc]
+                if kk < 0:
+                    break
+                # a tyre's compression changing sign while its unclipped force is
+                # positive: the force jumps by that force (counted; the tangent took it)
+                if kk == 2 or kk == 4:
+                    switch_values(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
+                                  zr1 + slope_r * (c * dsk), zrd, gw)  # fmt: skip
+                    raw = gw[kk + 1]
+                    before = (g0[kk] > 0.0) and (g0[kk + 1] > 0.0)
+                    after = (not g0[kk] > 0.0) and (raw > 0.0)
+                    jump = ((1.0 if after else 0.0) - (1.0 if before else 0.0)) * max(raw, 0.0)
+                    if jump != 0.0:
+                        n_salt += 1
+                # the rest of the step starts on the switch: its side's switching values
+                _rhs(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
+                     zr1 + slope_r * (c * dsk), zrd, ywork)  # fmt: skip
+                eps = 1e-9 * (1.0 - c) * h
+                for q in range(8):
+                    ywork[q] = y[q] + eps * ywork[q]
+                switch_values(p, i, fast, act, ywork, zf1 + slope_f * (c * dsk) + eps * zfd,
+                              zfd, zr1 + slope_r * (c * dsk) + eps * zrd, zrd, g0)  # fmt: skip
+                a = c
+                nsw += 1
+                if 1.0 - a <= 1e-14:
+                    break
+            if out_of_range(p, i, y[0], y[2], y[4], y[6]):
+                ok = False
+                break
+        if not ok:
+            break
+    status[i] = 0 if ok else 1
+    for q in range(8):
+        out_y[i, q] = y[q] if ok else np.nan
+        for c in range(8):
+            out_m[i, q, c] = tm[q, c] if ok else np.nan
+    out_tr[i] = tr
+    out_salt[i] = n_salt
+    for q in range(6):
+        out_ev[i, q] = ev[q]
+
+
 @nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
 def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_base, n_per,
                  split, out_y, out_m, out_tr, out_ev, out_salt, status):  # fmt: skip
@@ -128,154 +282,9 @@ def orbit_kernel(y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds, n_ba
     touching down: its force jumps from 0 to ``-c e'``) this is what tends to the saltation
     matrix. Without ``split`` this is the map of the constant-speed kernel, step for
     step."""
-    m_total = v.shape[0]
-    n_sub = frac.shape[0]
-    for lane in nb.prange(m_total):
-        # one integer type for the lane in the typed body and in the parallel loop's (where
-        # the index is unsigned): the called functions then compile for one signature, not two
-        i = np.int64(lane)
-        y = np.empty(8)
-        for q in range(8):
-            y[q] = y0[i, q]
-        tm = np.eye(8)
-        yt = np.empty(8)
-        tt = np.empty((8, 8))
-        ywork = np.empty(8)
-        w = np.empty((9, 8))
-        ks = np.empty((5, 8))
-        d1, d2, d3, d4 = (np.empty((8, 8)), np.empty((8, 8)), np.empty((8, 8)),
-                          np.empty((8, 8)))  # fmt: skip
-        g0 = np.empty(N_SWITCH)
-        g1 = np.empty(N_SWITCH)
-        gw = np.empty(N_SWITCH)
-        da, db, gv, r_prev = np.empty(8), np.empty(8), np.empty(8), np.zeros(8)
-        ys2, yn2 = np.empty(8), np.empty(8)
-        jr2, ks2, dd2 = np.empty((4, 8)), np.empty((4, 8)), np.empty((2, 4, 8))
-        tr = 0.0
-        n_salt = 0
-        ev = np.zeros(6, dtype=np.int64)
-        prev_on_f, prev_on_r, prev_sf, prev_sr = True, True, 0.0, 0.0
-        prev_st_f, prev_st_r = False, False
-        first = True
-        dt = ds / v[i]
-        ok = True
-        for n in range(n_base, n_base + n_per):
-            for k in range(n_sub):
-                fa = 1.0 if n + foff[k] >= 0 else 0.0
-                ra = 1.0 if n + roff[k] >= 0 else 0.0
-                dsk = frac[k] * ds
-                slope_f = fa * sf[k]
-                slope_r = ra * sr[k]
-                zf1 = fa * zf[k]
-                zr1 = ra * zr[k]
-                zfd = slope_f * v[i]
-                zrd = slope_r * v[i]
-                h = frac[k] * dt
-                a = 0.0
-                nsw = 0
-                if split:
-                    switch_values(p, i, fast, act, y, zf1, zfd, zr1, zrd, g0)
-                while True:
-                    d_tr, on_f, on_r, ddf, ddr = _substep(
-                        p, i, fast, act, y, tm, a, 1.0, h, dsk, zf1, slope_f, zr1, slope_r, zfd,
-                        zrd, nsw > 0, nsw < 0, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
-                    # (side_end as runtime bools, False here and True below: a literal would
-                    # make a second signature of _substep to compile)
-                    kk = -1
-                    c = 1.0
-                    if split and nsw < MAX_SPLITS:
-                        switch_values(p, i, fast, act, yt, zf1 + slope_f * dsk, zfd,
-                                      zr1 + slope_r * dsk, zrd, g1)  # fmt: skip
-                        for s in range(N_SWITCH):
-                            if (g0[s] > 0.0) != (g1[s] > 0.0):
-                                cs = _crossing(p, i, fast, act, y, a, 1.0, h, dsk, zf1, slope_f,
-                                               zr1, slope_r, zfd, zrd, nsw > 0, s, g0[s], g1[s],
-                                               gw, ywork, ks)  # fmt: skip
-                                if cs < c:
-                                    c, kk = cs, s
-                    if kk >= 0:  # cut the step at the first crossing
-                        d_tr, on_f, on_r, ddf, ddr = _substep(
-                            p, i, fast, act, y, tm, a, c, h, dsk, zf1, slope_f, zr1, slope_r,
-                            zfd, zrd, nsw > 0, kk >= 0, yt, tt, w, d1, d2, d3, d4)  # fmt: skip
-                    st_f, st_r = stops_engaged(p, i, act, yt)
-                    if not first:
-                        ev[0] += prev_on_f and not on_f
-                        ev[1] += prev_on_r and not on_r
-                        ev[2] += (ddf > 0.0) != (prev_sf > 0.0)
-                        ev[3] += (ddr > 0.0) != (prev_sr > 0.0)
-                        ev[4] += st_f and not prev_st_f
-                        ev[5] += st_r and not prev_st_r
-                    first = False
-                    prev_on_f, prev_on_r, prev_sf, prev_sr = on_f, on_r, ddf, ddr
-                    prev_st_f, prev_st_r = st_f, st_r
-                    tr += d_tr
-                    if nsw > 0 or kk >= 0:
-                        # the sub-step's ends are located crossings, which move with the
-                        # state: the tangent takes their derivative through the discrete
-                        # sub-steps (in the limit of small steps, the saltation matrix
-                        # I + (f+ - f-) grad(g)^T / (dg/dt); I where the field is continuous)
-                        _substep_ends(p, i, fast, act, y, a, c, h, dsk, zf1, slope_f, zr1,
-                                      slope_r, zfd, zrd, nsw > 0, kk >= 0, da, db, jr2, ks2, dd2,
-                                      ys2, yn2)  # fmt: skip
-                        if nsw > 0:  # it started at the previous crossing
-                            for q in range(8):
-                                for cc in range(8):
-                                    tt[q, cc] += da[q] * r_prev[cc]
-                        if kk >= 0:  # it ends at this one: g(y(c), c) = 0 fixes dc / dy0
-                            g_c = _switch_gradient(p, i, fast, kk, yt, zf1 + slope_f * (c * dsk),
-                                                   zfd, zr1 + slope_r * (c * dsk), zrd,
-                                                   slope_f * dsk, slope_r * dsk, gv)  # fmt: skip
-                            den = g_c
-                            for q in range(8):
-                                den += gv[q] * db[q]
-                            for cc in range(8):
-                                acc_c = 0.0
-                                for q in range(8):
-                                    acc_c += gv[q] * tt[q, cc]
-                                r_prev[cc] = -acc_c / den
-                            for q in range(8):
-                                for cc in range(8):
-                                    tt[q, cc] += db[q] * r_prev[cc]
-                    for q in range(8):
-                        y[q] = yt[q]
-                        for cc in range(8):
-                            tm[q, cc] = tt[q, cc]
-                    if kk < 0:
-                        break
-                    # a tyre's compression changing sign while its unclipped force is
-                    # positive: the force jumps by that force (counted; the tangent took it)
-                    if kk == 2 or kk == 4:
-                        switch_values(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
-                                      zr1 + slope_r * (c * dsk), zrd, gw)  # fmt: skip
-                        raw = gw[kk + 1]
-                        before = (g0[kk] > 0.0) and (g0[kk + 1] > 0.0)
-                        after = (not g0[kk] > 0.0) and (raw > 0.0)
-                        jump = ((1.0 if after else 0.0) - (1.0 if before else 0.0)) * max(raw, 0.0)
-                        if jump != 0.0:
-                            n_salt += 1
-                    # the rest of the step starts on the switch: its side's switching values
-                    _rhs(p, i, fast, act, y, zf1 + slope_f * (c * dsk), zfd,
-                         zr1 + slope_r * (c * dsk), zrd, ywork)  # fmt: skip
-                    eps = 1e-9 * (1.0 - c) * h
-                    for q in range(8):
-                        ywork[q] = y[q] + eps * ywork[q]
-                    switch_values(p, i, fast, act, ywork, zf1 + slope_f * (c * dsk) + eps * zfd,
-                                  zfd, zr1 + slope_r * (c * dsk) + eps * zrd, zrd, g0)  # fmt: skip
-                    a = c
-                    nsw += 1
-                    if 1.0 - a <= 1e-14:
-                        break
-                if out_of_range(p, i, y[0], y[2], y[4], y[6]):
-                    ok = False
-                    break
-            if not ok:
-                break
-        status[i] = 0 if ok else 1
-        for q in range(8):
-            out_y[i, q] = y[q] if ok else np.nan
-            for c in range(8):
-                out_m[i, q, c] = tm[q, c] if ok else np.nan
-        out_tr[i] = tr
-        out_salt[i] = n_salt
-        for q in range(6):
-            out_ev[i, q] = ev[q]
+    for lane in nb.prange(v.shape[0]):
+        # one integer type for the lane (the parallel loop's index is unsigned): the called
+        # functions then compile for one signature, not two
+        _orbit_lane(np.int64(lane), y0, v, p, fast, act, frac, zf, sf, zr, sr, foff, roff, ds,
+                    n_base, n_per, split, out_y, out_m, out_tr, out_ev, out_salt,
+                    status)  # fmt: skip
