@@ -76,20 +76,24 @@ def _stage(progress, label, total):
 
 
 def _compile_ahead(vehicle, road, numerics):
-    """Compile (or load) the kernels the run needs after its first sweep: the orbit, pass and
-    constant-speed kernels (the sensitivity's other force laws take its general path) without
-    running them, and the one-trajectory kernels (time history, Lyapunov spectrum, the
-    classifier's linearisation) on a few periods; none of these uses the thread pool."""
+    """Compile (or load) the kernels the run needs after its first sweep, in the order the run
+    needs them: the classifier's linearisation, the time history and the Lyapunov spectrum (on
+    a few periods), then the orbit, pass and constant-speed kernels (the sensitivity's other
+    force laws take its general path) without running them; none of these uses the thread pool.
+
+    The order matters: Numba compiles under one lock, so a kernel the main thread needs while
+    this thread compiles another waits for that compile to end. With the orbit kernel first, the
+    first stage's classification waited 55 s for it on a slow two-core machine."""
     from ridechaos.analysis import default_floor, halfcar_spectrum
     from ridechaos.integrate import simulate_history
     from ridechaos.integrate._api import compile_pass_kernel, compile_strobe_kernel
 
-    HalfCarMap(vehicle, road, numerics).compile()
+    default_floor(vehicle)
     tiny = numerics.replace(transient=0.0, periods=2)
     v = kmh_to_ms(50.0)
-    halfcar_spectrum(v, vehicle, road, tiny)
     simulate_history(v, vehicle, road, tiny, decimate=max(1, numerics.steps_per_period // 32))
-    default_floor(vehicle)
+    halfcar_spectrum(v, vehicle, road, tiny)
+    HalfCarMap(vehicle, road, numerics).compile()
     compile_pass_kernel(PaperPass("decelerate"), vehicle, road, numerics)
     for _, _, veh, rd, num in _variations(vehicle, road, numerics):
         compile_strobe_kernel(veh, rd, num)  # (a signature compiled already returns at once)
