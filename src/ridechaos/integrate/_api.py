@@ -158,8 +158,9 @@ def run_strobe(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Numerics()
 
 
 def _strobe_args(v, vehicles, road, numerics, runs, y0, active, lyapunov) -> tuple:
-    """The constant-speed kernel's arguments (its outputs allocated), for speeds ``v`` (m/s,
-    checked) and the windows ``runs``."""
+    """``(args, outputs)``: the constant-speed kernel's arguments for speeds ``v`` (m/s,
+    checked) and the windows ``runs``, and among them ``(n0, section, final, status,
+    stretch)``, the first recorded periods and the allocated outputs."""
     m = v.size
     p, fast, act = _pack_vehicles(vehicles, m, active)
     wheelbase = p[:, 4] + p[:, 5]
@@ -175,10 +176,11 @@ def _strobe_args(v, vehicles, road, numerics, runs, y0, active, lyapunov) -> tup
     final = np.full((k, m, 8), np.nan)
     status = np.zeros((k, m), dtype=np.int8)
     stretch = np.full((k, m, numerics.periods), np.nan)
-    return (y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"], tab["sr"],
+    args = (y, v, p, fast, act, tab["frac"], tab["zf"], tab["sf"], tab["zr"], tab["sr"],
             tab["foff"], tab["roff"], tab["ds"], nh, n0, numerics.periods, bool(lyapunov),
             SHADOW_SCALE, section, final, status, stretch,
             None if fast and not act else True)  # fmt: skip
+    return args, (n0, section, final, status, stretch)
 
 
 def compile_strobe_kernel(vehicle=Vehicle(), road=HumpField(), numerics=Numerics(),
@@ -188,7 +190,7 @@ def compile_strobe_kernel(vehicle=Vehicle(), road=HumpField(), numerics=Numerics
     import numba
 
     v = np.array([10.0])  # any speed: only the types matter
-    args = _strobe_args(v, vehicle, road, numerics, [numerics], None, active, lyapunov)
+    args, _ = _strobe_args(v, vehicle, road, numerics, [numerics], None, active, lyapunov)
     strobe_kernel.compile(tuple(numba.typeof(a) for a in args))
 
 
@@ -214,13 +216,12 @@ def run_strobe_windows(speeds, vehicles=Vehicle(), road=HumpField(), numerics=Nu
         raise ValueError("need at least one transient")
     longest = max(runs, key=lambda r: r.transient)
     check_sweep_work(v, road, longest, lyapunov, f"this run of {v.size} speed(s)")
-    args = _strobe_args(v, vehicles, road, numerics, runs, y0, active, lyapunov)
+    args, (n0, section, final, status, stretch) = _strobe_args(v, vehicles, road, numerics, runs,
+                                                               y0, active, lyapunov)  # fmt: skip
     with threads_for(-(-v.size // W)):
         strobe_kernel(*args)
-    n0, section, final, status, stretch = args[14], *args[18:22]
-    k = len(runs)
     return [(section[w], final[w], status[w], np.ascontiguousarray(n0[:, w]), stretch[w])
-            for w in range(k)]  # fmt: skip
+            for w in range(len(runs))]  # fmt: skip
 
 
 def strobe_sweep(speeds, vehicle: Vehicle = Vehicle(), road: HumpField = HumpField(),
