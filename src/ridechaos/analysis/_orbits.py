@@ -15,10 +15,11 @@ batched kernel share the Newton, continuation and detection code.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ridechaos.analysis._normal_form import normal_form
 from ridechaos.analysis._systems import ODESystem
 
 KINDS = ("fold", "period-doubling", "torus", "grazing")
@@ -26,14 +27,8 @@ KINDS = ("fold", "period-doubling", "torus", "grazing")
 
 # -- the RK4 map and its derivative for a generic ODE ------------------------------------------
 
-def _rk4(system, t, y, m, h, at_switch_start=False, at_switch_end=False):
-    """One RK4 step of length ``h`` with the derivative of the step applied to ``m`` (None: no
-    tangent) and the stages' quadrature of ``tr J``.
-
-    At a switching point the Jacobian is one-sided. A sub-step that starts (or ends) on a
-    switch takes its first (last) stage's Jacobian a hair inside the sub-step, ``1e-9 h`` along
-    the flow, so it sees its own side of the kink (the rounding of the located state could put
-    it on either)."""
+def _rk4_stages(system, t, y, h):
+    """One RK4 step of length ``h``: the new state and the stages ``(t_i, y_i, k_i)``."""
     k1 = system.rhs(t, y)
     y2 = y + 0.5 * h * k1
     k2 = system.rhs(t + 0.5 * h, y2)
@@ -42,34 +37,61 @@ def _rk4(system, t, y, m, h, at_switch_start=False, at_switch_end=False):
     y4 = y + h * k3
     k4 = system.rhs(t + h, y4)
     y_new = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-    if m is None:
-        return y_new, None, 0.0
+    return y_new, ((t, y, k1), (t + 0.5 * h, y2, k2), (t + 0.5 * h, y3, k3), (t + h, y4, k4))
+
+
+def _rk4_tangent(system, stages, h, m, tdot=None, hdot=None, on_switch=(False, None)):
+    """The derivative of one RK4 step, applied to the columns of ``m``, and the stages'
+    quadrature of ``tr J``.
+
+    Each column is a direction in which the initial state moves by that column of ``m``, the
+    step's start time by ``tdot`` and its length by ``hdot`` (both per column; None: zero).
+    The stage Jacobians are taken where the stages are, on whichever side of a switch each
+    falls: that is the map that is integrated.
+
+    The quadrature of ``tr J`` (for the Liouville check) is of the flow's own side: when the
+    sub-step starts on a switch (``on_switch[0]``) or ends on one (``on_switch[1]``, the
+    located end state), its first or last Jacobian is taken a hair inside the sub-step,
+    ``1e-9 h`` along the flow, from that end (a last stage can lie O(h^3) beyond the switch,
+    and the rounding of a located state can put it on either side)."""
+    (t1, y1, k1), (t2, y2, k2), (t3, y3, k3), (t4, y4, k4) = stages
+    j1, j2 = system.jacobian(t1, y1), system.jacobian(t2, y2)
+    j3, j4 = system.jacobian(t3, y3), system.jacobian(t4, y4)
     eps = 1e-9 * h
-    j1 = (system.jacobian(t + eps, y + eps * k1) if at_switch_start
-          else system.jacobian(t, y))  # fmt: skip
-    dk1 = j1 @ m
-    j2 = system.jacobian(t + 0.5 * h, y2)
-    dk2 = j2 @ (m + 0.5 * h * dk1)
-    j3 = system.jacobian(t + 0.5 * h, y3)
-    dk3 = j3 @ (m + 0.5 * h * dk2)
-    j4 = (system.jacobian(t + h - eps, y4 - eps * k4) if at_switch_end
-          else system.jacobian(t + h, y4))  # fmt: skip
-    dk4 = j4 @ (m + h * dk3)
-    m_new = m + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4)
-    tr = h / 6.0 * (np.trace(j1) + 2 * np.trace(j2) + 2 * np.trace(j3) + np.trace(j4))
-    return y_new, m_new, tr
+    tr1 = np.trace(system.jacobian(t1 + eps, y1 + eps * k1) if on_switch[0] else j1)
+    tr4 = (np.trace(j4) if on_switch[1] is None
+           else np.trace(system.jacobian(t4 - eps, on_switch[1] - eps * k4)))  # fmt: skip
+    tr = h / 6.0 * (tr1 + 2 * np.trace(j2) + 2 * np.trace(j3) + tr4)
+    if tdot is None and hdot is None:
+        dk1 = j1 @ m
+        dk2 = j2 @ (m + 0.5 * h * dk1)
+        dk3 = j3 @ (m + 0.5 * h * dk2)
+        dk4 = j4 @ (m + h * dk3)
+        return m + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4), tr
+    c = m.shape[1]
+    tdot = np.zeros(c) if tdot is None else np.asarray(tdot, dtype=float)
+    hdot = np.zeros(c) if hdot is None else np.asarray(hdot, dtype=float)
+    ft = [system.rhs_t(t1, y1), system.rhs_t(t2, y2), system.rhs_t(t3, y3), system.rhs_t(t4, y4)]
+    half = tdot + 0.5 * hdot
+    dk1 = j1 @ m + np.outer(ft[0], tdot)
+    dk2 = j2 @ (m + np.outer(k1, 0.5 * hdot) + 0.5 * h * dk1) + np.outer(ft[1], half)
+    dk3 = j3 @ (m + np.outer(k2, 0.5 * hdot) + 0.5 * h * dk2) + np.outer(ft[2], half)
+    dk4 = j4 @ (m + np.outer(k3, hdot) + h * dk3) + np.outer(ft[3], tdot + hdot)
+    m_new = (m + np.outer(k1 + 2 * k2 + 2 * k3 + k4, hdot / 6.0)
+             + h / 6.0 * (dk1 + 2 * dk2 + 2 * dk3 + dk4))  # fmt: skip
+    return m_new, tr
 
 
 def _switch_fraction(system, t, y, h, g0, g1, k):
-    """The fraction ``theta`` of the step at which switching function ``k`` crosses zero, by
-    the Illinois method on RK4 sub-steps of length ``theta h`` (to 1e-14)."""
+    """The fraction ``theta`` of the step at which surface ``k`` (of ``system.surfaces``)
+    crosses zero, by the Illinois method on RK4 sub-steps of length ``theta h`` (to 1e-14)."""
     lo, hi, f_lo, f_hi, side = 0.0, 1.0, g0[k], g1[k], 0
     th = 0.5
     for _ in range(80):
         th = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
         if not lo < th < hi:
             th = 0.5 * (lo + hi)
-        f = np.asarray(system.switches(t + th * h, _rk4(system, t, y, None, th * h)[0]))[k]
+        f = system.surfaces(t + th * h, _rk4_stages(system, t, y, th * h)[0])[k]
         if f == 0 or hi - lo < 1e-14:
             break
         if np.sign(f) == np.sign(f_lo):
@@ -85,49 +107,131 @@ def _switch_fraction(system, t, y, h, g0, g1, k):
     return th
 
 
-def _step_split(system, t, y, m, h, max_splits=8):
-    """One RK4 step, split at the instants a switching function changes sign (so each sub-step
-    integrates a smooth field). The vector field is continuous at a switch, so the composed
-    derivative needs no saltation matrix. Returns ``(y, m, tr J quadrature, switches)``."""
-    tr = 0.0
-    n_sw = 0
-    remaining = h
-    for _ in range(max_splits):
-        y1, m1, d_tr = _rk4(system, t, y, m, remaining, at_switch_start=n_sw > 0)
-        if system.switches is None:
-            return y1, m1, tr + d_tr, n_sw
-        g0 = np.atleast_1d(np.asarray(system.switches(t, y), dtype=float))
-        g1 = np.atleast_1d(np.asarray(system.switches(t + remaining, y1), dtype=float))
-        changed = np.nonzero((np.sign(g0) != np.sign(g1)) & (g0 != 0))[0]
-        if changed.size == 0:
-            return y1, m1, tr + d_tr, n_sw
-        theta = min(_switch_fraction(system, t, y, remaining, g0, g1, k) for k in changed)
-        hs = theta * remaining
-        y, m, d_tr = _rk4(system, t, y, m, hs, at_switch_start=n_sw > 0, at_switch_end=True)
-        tr += d_tr
-        t += hs
-        remaining -= hs
-        n_sw += 1
-        if remaining <= 1e-15 * h:
-            return y, m, tr, n_sw
-    y1, m1, d_tr = _rk4(system, t, y, m, remaining, at_switch_start=n_sw > 0)
-    return y1, m1, tr + d_tr, n_sw
+def _crossed(g0, g1, n_sw, entered):
+    """Indices of the surfaces crossed between ``g0`` and ``g1``: a kink in either direction,
+    an impact surface from negative to positive. ``entered``, ``(k, side)``: the sub-step
+    starts on surface ``k``, just crossed into ``side`` (its value there is zero up to
+    rounding), so it counts as on that side: only a second crossing, back, is one."""
+    if entered is not None:
+        g0 = g0.copy()
+        g0[entered[0]] = entered[1] * 1e-300
+    kink = (np.sign(g0) != np.sign(g1)) & (g0 != 0)
+    impact = (g0 < 0) & (g1 > 0)
+    return np.nonzero(np.where(np.arange(g0.size) < n_sw, kink, impact))[0]
+
+
+def _step_split(system, t, y, m, h, counts=None, max_splits=16):
+    """One RK4 step from ``t`` to ``t + h``, cut into sub-steps at the instants a switching
+    function changes sign or an impact surface is reached (each sub-step integrates one smooth
+    field), the state reset at impacts.
+
+    The tangent ``m`` is the exact derivative of that discrete map: a sub-step that ends on a
+    surface has a length that depends on the initial state (implicitly, through ``g = 0`` at
+    its end), and the sub-steps after it start at a time that does; both enter the tangent
+    (the implicit function theorem on the located crossing), and at an impact the reset's
+    derivative. Without that term the tangent of a kink is only first-order accurate, since a
+    stage that falls on the far side of a kink brings the other side's Jacobian with weight
+    ``h / 6``. ``counts`` (optional, one per surface) is incremented at each crossing.
+    Returns ``(y, m, tr J quadrature + log det of the flow's saltation at impacts, splits)``."""
+    if not system.nonsmooth:
+        y1, st = _rk4_stages(system, t, y, h)
+        if m is None:
+            return y1, None, 0.0, 0
+        m1, tr = _rk4_tangent(system, st, h, m)
+        return y1, m1, tr, 0
+    t_end = t + h
+    n = y.size
+    n_sw = system.n_switches(t, y)
+    tau = None if m is None else np.zeros(n)  # d(start time of the sub-step) / d y0
+    moved = False  # the sub-step's start time depends on y0 (after a crossing)
+    tr, splits, entered = 0.0, 0, None
+    tc = t
+    for it in range(max_splits + 1):
+        rest = t_end - tc
+        y1, st = _rk4_stages(system, tc, y, rest)
+        k = None
+        if it < max_splits:
+            g0 = system.surfaces(tc, y)
+            g1 = system.surfaces(t_end, y1)
+            hit = _crossed(g0, g1, n_sw, entered)
+            if hit.size:
+                ths = [_switch_fraction(system, tc, y, rest, g0, g1, j) for j in hit]
+                k = int(hit[int(np.argmin(ths))])
+                theta = min(ths)
+        if k is None:
+            if m is not None:
+                if moved:
+                    m, d_tr = _rk4_tangent(system, st, rest, m, tau, -tau, (True, None))
+                else:
+                    m, d_tr = _rk4_tangent(system, st, rest, m)
+                tr += d_tr
+            return y1, m, tr, splits
+        hs = theta * rest
+        ys, st = _rk4_stages(system, tc, y, hs)
+        ts = tc + hs
+        if m is not None:
+            aug = np.hstack([m, np.zeros((n, 1))])
+            td = np.append(tau, 0.0) if moved else None
+            mf, d_tr = _rk4_tangent(system, st, hs, aug, td, np.append(np.zeros(n), 1.0),
+                                    (moved, ys))
+            tr += d_tr
+            m_fixed, b = mf[:, :n], mf[:, n]
+            gy, gt = system.surface_gradient(ts, ys, k, n_sw)
+            dhs = -(gt * tau + gy @ m_fixed) / (gt + gy @ b)
+            m = m_fixed + np.outer(b, dhs)
+            tau = tau + dhs
+            moved = True
+        if k >= n_sw:  # an impact: the state jumps
+            y_plus, ry, rt = system.jump(ts, ys, k - n_sw)
+            if m is not None:
+                f_minus, f_plus = system.rhs(ts, ys), system.rhs(ts, y_plus)
+                gy, gt = system.surface_gradient(ts, ys, k, n_sw)
+                salt = ry + np.outer(f_plus - ry @ f_minus - rt, gy) / (gy @ f_minus + gt)
+                tr += float(np.log(abs(np.linalg.det(salt))))
+                m = ry @ m + np.outer(rt, tau)
+            ys = y_plus
+        if counts is not None:
+            counts[k] += 1
+        if k >= n_sw:
+            side = -1.0  # after the reset, on the allowed side
+        elif entered is not None and entered[0] == k:
+            side = -entered[1]  # crossed back
+        else:
+            side = -1.0 if g0[k] > 0 else 1.0
+        y, tc, entered = ys, ts, (k, side)
+        splits += 1
+    raise AssertionError("unreachable")  # pragma: no cover
 
 
 def rk4_map_with_tangent(system: ODESystem, y, t0: float, period: float, steps: int,
-                         n: int = 1):  # fmt: skip
+                         n: int = 1, counts=None):  # fmt: skip
     """``(y(t0 + n T), M, int tr J dt)``: ``n * steps`` RK4 steps and the exact derivative of
     that discrete map, ``M = d y_end / d y0`` (from the system's Jacobian at every stage; with
-    no analytic Jacobian, central differences make ``M`` approximate). Steps are split where
-    one of the system's ``switches`` changes sign."""
+    no analytic Jacobian, central differences make ``M`` approximate). Steps are cut where one
+    of the system's ``switches`` changes sign or an impact surface is reached (the state
+    reset there); ``M`` includes the crossing times' dependence on ``y0`` and the resets'
+    derivatives. ``counts`` (optional, one per surface, kinks first) counts the crossings."""
     y = np.array(y, dtype=float)
+    if system.nonsmooth and system.time_scale == 1.0:
+        system = replace(system, time_scale=float(period))
     m = np.eye(y.size)
     h = period / steps
     tr = 0.0
     for i in range(n * steps):
-        y, m, d_tr, _ = _step_split(system, t0 + i * h, y, m, h)
+        y, m, d_tr, _ = _step_split(system, t0 + i * h, y, m, h, counts)
         tr += d_tr
     return y, m, tr
+
+
+def rk4_map_events(system: ODESystem, y, t0: float, period: float, steps: int, n: int = 1):
+    """The number of crossings of each surface (kinks, then impact surfaces) over ``n``
+    periods of the RK4 map from ``y``: the orbit's event signature."""
+    y = np.array(y, dtype=float)
+    counts = np.zeros(system.surfaces(t0, y).size, dtype=int)
+    h = period / steps
+    for i in range(n * steps):
+        y = _step_split(system, t0 + i * h, y, None, h, counts)[0]
+    return tuple(int(c) for c in counts)
 
 
 # -- results ------------------------------------------------------------------------------------
@@ -275,8 +379,12 @@ class Branch:
 
     ``parameter`` (K,), ``points`` (K, d), ``multipliers`` (K, d) complex, ``stable`` (K,),
     ``bifurcations``: dicts with ``kind`` (``fold``, ``period-doubling``, ``torus``,
-    ``grazing``), ``parameter``, ``multipliers`` and ``point``; ``events``: per point, the
-    evaluator's event signature when it gives one (a change of it along the branch is a grazing).
+    ``grazing``), ``parameter``, ``multipliers`` and ``point``; a period doubling or torus also
+    carries its normal-form ``coefficient`` and ``criticality`` (``supercritical`` or
+    ``subcritical``, see :func:`~ridechaos.analysis._normal_form.normal_form`); ``events``:
+    per point, the event signature (crossings of each switching or impact surface over the
+    period, for the half car its lift-offs, switches and stop engagements) when the system has
+    one: a change of it along the branch is a grazing.
     """
 
     parameter: np.ndarray
@@ -428,7 +536,14 @@ def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, e
                 stable=np.max(np.abs(mus), axis=1) < 1.0, residual=np.array(res_list),
                 events=evs, name=name, reached=reached)  # fmt: skip
     events_scaled = (lambda x: events_of(x[:d] * wy, x[d] * wp)) if events_of else None
-    found = _detect(ev, br, xs, tol, max_iter, pscale, locate_tol, events_scaled)
+
+    def criticality(ys_, ps_, kind):
+        try:
+            return normal_form(evaluate, ys_ * wy, ps_ * wp, kind)
+        except (ValueError, np.linalg.LinAlgError):
+            return {"coefficient": float("nan"), "criticality": "unknown"}
+
+    found = _detect(ev, br, xs, tol, max_iter, pscale, locate_tol, events_scaled, criticality)
     for b in found:  # back to the caller's units
         b["parameter"] *= wp
         b["point"] = [float(v) for v in np.asarray(b["point"]) * wy]
@@ -503,7 +618,8 @@ def _locate_grazing(evaluate, events_of, xa, xb, ev_a, tol, max_iter, pscale, lo
     return 0.5 * (lo_x[d] + hi_x[d]), lo_x[:d], hi_x[:d], ev_lo, ev_hi
 
 
-def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol, events_of=None):
+def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol, events_of=None,
+            criticality=None):  # fmt: skip
     out = []
     tf = [bifurcation_test_functions(mu) for mu in br.multipliers]
     for i in range(len(xs) - 1):
@@ -518,9 +634,13 @@ def _detect(evaluate, br: Branch, xs, tol, max_iter, pscale, locate_tol, events_
             if got is None:
                 continue
             p, y, mu = got
-            out.append({"kind": kind, "parameter": float(p), "point": [float(v) for v in y],
-                        "multipliers": [[float(z.real), float(z.imag)] for z in mu],
-                        "between_points": [i, i + 1]})  # fmt: skip
+            found = {"kind": kind, "parameter": float(p), "point": [float(v) for v in y],
+                     "multipliers": [[float(z.real), float(z.imag)] for z in mu],
+                     "between_points": [i, i + 1]}  # fmt: skip
+            if criticality is not None and kind != "fold":
+                nf = criticality(y, p, kind)
+                found["coefficient"], found["criticality"] = nf["coefficient"], nf["criticality"]
+            out.append(found)
         if br.events and br.events[i] != br.events[i + 1]:
             # located by bisection where the evaluator gives events; else the interval's middle
             got = (_locate_grazing(evaluate, events_of, xs[i], xs[i + 1], br.events[i], tol,
@@ -560,5 +680,18 @@ def continue_orbit(family: Callable, y0, *, parameter: str = "p", start: float, 
     ds = ds or 0.01
     ev = _ode_evaluator(family, period_of, steps, n)
     return _continue(ev, y0, float(start), float(stop), ds0=ds, ds_max=ds_max, tol=tol,
-                     max_iter=max_iter, max_points=max_points, events_of=None, name=parameter,
+                     max_iter=max_iter, max_points=max_points,
+                     events_of=_ode_events(family, period_of, steps, n, start), name=parameter,
                      locate_tol=locate_tol)  # fmt: skip
+
+
+def _ode_events(family, period_of, steps, n, p0):
+    """The event signature of a generic family's orbits (crossings of each switching and impact
+    surface over the period), or None for a smooth family."""
+    if not family(p0).nonsmooth:
+        return None
+
+    def events_of(y, p):
+        return rk4_map_events(family(p), y, 0.0, period_of(p), steps, n)
+
+    return events_of
