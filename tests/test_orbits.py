@@ -298,6 +298,10 @@ def test_period_one_orbit_loses_stability_in_a_torus_bifurcation_near_the_wheel_
     assert "torus" in kinds and "grazing" in kinds
     torus = next(b for b in br.bifurcations if b["kind"] == "torus")
     assert 0.04 < torus["parameter"] < 0.047
+    # supercritical: past it the motion settles on a small invariant circle whose size grows
+    # like the square root of the distance (sections' spread 0.029, 0.075, 0.118 over 400
+    # periods at 43.8, 44.2, 45.0 mm after a 400 s transient), not a jump to a far attractor
+    assert torus["criticality"] == "supercritical" and torus["coefficient"] < 0
     first_grazing = next(b for b in br.bifurcations if b["kind"] == "grazing")
     assert first_grazing["parameter"] < torus["parameter"] and first_grazing["located"]
     # located: just below it the orbit keeps both tyres on the road, just above the rear leaves
@@ -407,6 +411,9 @@ def test_branch_switching_at_period_doublings_of_a_forced_duffing_oscillator():
     pd = [b for b in br.bifurcations if b["kind"] == "period-doubling"]
     assert len(pd) == 1
     g1 = pd[0]["parameter"]
+    # the normal form says supercritical, and the switched branch agrees: the period-2 orbits
+    # exist past g* (where the period-1 orbit is unstable) and are stable there
+    assert pd[0]["criticality"] == "supercritical" and pd[0]["coefficient"] > 0
     b2 = an.switch_branch(_duffing, pd[0], stop=0.3, period=period, steps=steps, parameter="g")
     dp = b2.parameter[1:] - g1
     assert np.all(dp > 0)  # supercritical here: the period-2 orbits exist past g*
@@ -446,6 +453,7 @@ def test_branch_switching_on_the_half_car_at_a_period_doubling_of_high_humps():
     br = an.continue_halfcar("hump-height", 0.10, 0.12, speed=v)
     pd = [b for b in br.bifurcations if b["kind"] == "period-doubling"]
     assert len(pd) == 1 and 0.111 < pd[0]["parameter"] < 0.113
+    assert pd[0]["criticality"] == "supercritical", pd[0]
     two = an.switch_halfcar_branch("hump-height", pd[0], 0.12, speed=v)
     assert two.reached and np.all(two.stable[1:6])
     split = []
