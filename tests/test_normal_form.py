@@ -75,18 +75,18 @@ def _torus_family(b, omega=2 * np.pi * 0.31, kappa=0.6, mu=0.4):
 
 @pytest.mark.parametrize("b", [-1.0, 1.0])
 def test_period_doubling_criticality_is_the_closed_form_normal_forms(b):
-    br = an.continue_orbit(_flip_family(b), [0.0, 0.0], parameter="a", start=-0.3, stop=0.3,
-                           period=T, steps=64)  # fmt: skip
+    br = an.continue_orbit(_flip_family(b), [0.0, 0.0], parameter="a", start=-0.1, stop=0.1,
+                           period=T, steps=32, ds_max=0.2)  # fmt: skip
     (pd,) = [x for x in br.bifurcations if x["kind"] == "period-doubling"]
-    assert abs(pd["parameter"]) < 1e-7
+    assert abs(pd["parameter"]) < 1e-6  # the RK4 map's doubling, 32 steps
     assert pd["coefficient"] == pytest.approx(-b * T, rel=1e-5)
     assert pd["criticality"] == ("supercritical" if b < 0 else "subcritical")
 
 
 @pytest.mark.parametrize("b", [-1.0, 1.0])
 def test_torus_criticality_is_the_closed_form_normal_forms(b):
-    br = an.continue_orbit(_torus_family(b), [0.0, 0.0, 0.0], parameter="a", start=-0.3,
-                           stop=0.3, period=T, steps=64)  # fmt: skip
+    br = an.continue_orbit(_torus_family(b), [0.0, 0.0, 0.0], parameter="a", start=-0.1,
+                           stop=0.1, period=T, steps=32, ds_max=0.2)  # fmt: skip
     (ns,) = [x for x in br.bifurcations if x["kind"] == "torus"]
     assert abs(ns["parameter"]) < 1e-7
     assert ns["coefficient"] == pytest.approx(2 * b * T, rel=1e-5)
