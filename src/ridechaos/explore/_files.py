@@ -66,9 +66,9 @@ def _header(title: str, facts: list[str], toml: str) -> str:
 def section_csv(d: dict, toml: str) -> str:
     """The stroboscopic section of one speed (``d`` from :func:`_compute.one_speed`): one row a
     period, the state in SI units (``docs/model.md``), the motion class in every row."""
-    facts = [f"speed_kmh = {d['speed_kmh']!r}", f"motion_class = {d['class']}",
-             f"lle_per_s = {d['lle']!r}", f"status = {d['status']}",
-             f"excitation_hz = {d['f0']!r}",
+    facts = [f"speed_kmh = {float(d['speed_kmh'])!r}", f"motion_class = {d['class']}",
+             f"lle_per_s = {float(d['lle'])!r}", f"status = {d['status']}",
+             f"excitation_hz = {float(d['f0'])!r}",
              "columns: period index n, y(nT) per state variable (m, m/s, rad, rad/s), class"]
     rows = [",".join(["n", *STATE_NAMES, "motion_class"])]
     for n, y in enumerate(d["section"]):
