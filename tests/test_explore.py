@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -29,6 +30,8 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no chromium binary (ap
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC = "(n) => Array.from(Bokeh.documents[0].get_model_by_name(n).data.x)"
+# the Poincaré map draws offsets from a round number; its source keeps the section's values
+VALUES = "(c) => Array.from(Bokeh.documents[0].get_model_by_name('poincare_source').data[c])"
 READY = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
          "Bokeh.documents[0].get_model_by_name('poincare_source') && "
          "Bokeh.documents[0].get_model_by_name('poincare_source').data.x.length > 0")  # fmt: skip
@@ -94,9 +97,8 @@ def test_explorer_in_a_browser(server, tmp_path):
         redraw = (page.evaluate("() => window.__t[window.__t.length - 1]") - t_press) / 1e3
         page.get_by_text("61.5 km/h").first.wait_for(timeout=30_000)
         server_ms = page.get_by_text("computed in").first.inner_text().split("computed in")[1]
-        x = np.array(page.evaluate(SRC, "poincare_source"))
-        y = np.array(page.evaluate("() => Array.from(Bokeh.documents[0].get_model_by_name("
-                                   "'poincare_source').data.y)"))  # fmt: skip
+        x = np.array(page.evaluate(VALUES, "x_value"))
+        y = np.array(page.evaluate(VALUES, "y_value"))
         want = _simulate_section(61.5)
         np.testing.assert_allclose(x, want["x_b"], rtol=1e-12, atol=0)
         np.testing.assert_allclose(y, want["dx_b"], rtol=1e-12, atol=0)
@@ -149,3 +151,135 @@ def test_server_survives_a_client_that_leaves_mid_computation(server):
         again.wait_for_function(READY, timeout=180_000)
         assert len(again.evaluate(SRC, "poincare_source")) == 300
         browser.close()
+
+
+LABELS = ("(n) => { const f = Bokeh.documents[0].get_model_by_name(n); "
+          "return [...f.below, ...f.left].map(a => a.axis_label); }")  # fmt: skip
+FIGURE_LABELS = {
+    "phase": ["x_b [m]", "dx_b [m/s]"], "history": ["t [s]", "x_b [m]"],
+    "spectrum": ["f [Hz]", "PSD of x_b [m²/Hz]"], "floquet": ["Re μ", "Im μ"],
+    "bifurcation": ["speed [km/h]", "x_b(nT) [m]"], "lle": ["speed [km/h]", "LLE [1/s]"],
+}  # fmt: skip
+
+
+def _download(page, label: str, path: Path) -> str:
+    with page.expect_download() as info:
+        page.get_by_role("button", name=label).click()
+    info.value.save_as(str(path))
+    return path.read_text()
+
+
+def _start(args, port):
+    proc = subprocess.Popen([sys.executable, "-m", "ridechaos", "explore", "--port", str(port),
+                             "--no-browser", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    assert f"http://127.0.0.1:{port}/" in proc.stdout.readline()
+    return proc
+
+
+@pytest.mark.slow
+def test_labels_legend_errors_downloads_and_a_clean_stop(server, tmp_path):
+    """Every axis has its label and unit, the Poincaré map of a period-1 orbit is one point
+    with its spread stated, the class strip has a legend and hover, an error sits under its
+    field until fixed, the downloads are plain numbers with the configuration in their
+    header, the TOML opens the same view with ``--config``, and SIGTERM stops that server
+    promptly while a window computes."""
+    from ridechaos.cli._explore import _initial
+
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1300, "height": 1500})
+        page.goto(server)
+        page.wait_for_function(READY, timeout=180_000)
+        page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('bif_source')"
+                               ".data.x.length > 0", timeout=180_000)  # fmt: skip
+        for name, want in FIGURE_LABELS.items():
+            assert page.evaluate(LABELS, name) == want, name
+        # 54.2 km/h is a period-1 orbit: an offset axis, and one point
+        px, py = page.evaluate(LABELS, "poincare")
+        assert px.startswith("x_b − 0.0053") and px.endswith("[m]") and py.endswith("[m/s]")
+        note = page.get_by_text("Poincaré map: spread").inner_text()
+        assert "spread x_b" in note and " m," in note and "one point" in note
+        legend = page.locator(".rc-legend").inner_text()
+        for cls in ("period-1", "period-n", "quasi-periodic", "chaotic", "transient",
+                    "undetermined", "diverged"):  # fmt: skip
+            assert cls in legend
+        comfort = page.get_by_text("ride (ISO 2631-1)").inner_text()
+        assert "m/s²" in comfort and "m/s^1.75" in comfort and "× static" in comfort
+        # hovering over the class strip names speed, class and exponent
+        boxes = [c.bounding_box() for c in page.locator("canvas").all()]
+        strip = next(b for b in boxes if b and abs(b["width"] - 780) < 40
+                     and abs(b["height"] - 80) < 20)  # fmt: skip
+        page.mouse.move(strip["x"] + 400, strip["y"] + strip["height"] - 30)
+        page.get_by_text(re.compile(r"^\d+\.\d{3} km/h$")).first.wait_for(timeout=10_000)
+        page.get_by_text(re.compile(r"^-?\d+\.\d{3} 1/s$")).first.wait_for(timeout=10_000)
+
+        # errors under their field, gone once the value is fixed
+        for label, bad, want, good in (
+                ("speed [km/h]", "abc", "speed: 'abc' is not a number", "54.2"),
+                ("speed [km/h]", "1e9", "speed must be > 0 and at most 1000 km/h", "54.2"),
+                ("hump height h [m]", "-0.01", "hump height h must be a finite number >= 0 m",
+                 "0.015"),
+                ("steps per period", "0", "steps per period must be a whole number >= 8",
+                 "256")):  # fmt: skip
+            box = page.get_by_label(label)
+            box.fill(bad)
+            box.press("Enter")
+            msg = page.get_by_text(want)
+            msg.wait_for(timeout=60_000)
+            below = msg.bounding_box()["y"] - (box.bounding_box()["y"] + box.bounding_box()["height"])
+            assert 0 <= below < 30, (label, below)
+            box.fill(good)
+            box.press("Enter")
+            msg.wait_for(state="hidden", timeout=60_000)
+        page.get_by_text("54.2 km/h").first.wait_for(timeout=60_000)
+
+        # downloads: plain numbers, the configuration in the header, the class column
+        window = _download(page, "window (CSV)", tmp_path / "window.csv")
+        section = _download(page, "section (CSV)", tmp_path / "section.csv")
+        conf = _download(page, "configuration (TOML)", tmp_path / "view.toml")
+        for text in (window, section):
+            assert "np." not in text and "float64" not in text
+            head = [line for line in text.splitlines() if line.startswith("#")]
+            for key in ("# speed = 54.2", "# [road]", "# h = 0.015", "# [vehicle]",
+                        "# steps_per_period = 256", "# from = 30.0", "# to = 100.0"):  # fmt: skip
+                assert key in head, (key, head)
+        rows = [r for r in window.splitlines() if not r.startswith("#")]
+        assert rows[0] == "speed_kmh,motion_class,lle_per_s" and len(rows) == 142
+        kmh, cls, lle = rows[1].split(",")
+        assert float(kmh) == 30.0 and cls in legend and np.isfinite(float(lle))
+        rows = [r for r in section.splitlines() if not r.startswith("#")]
+        assert rows[0].startswith("n,x_b,dx_b") and rows[0].endswith(",motion_class")
+        assert len(rows) == 301 and all(r.endswith(",period-1") for r in rows[1:])
+        assert "# speed_kmh = 54.2" in section and "# motion_class = period-1" in section
+        init = _initial(str(tmp_path / "view.toml"))
+        assert (init["speed"], init["from"], init["to"], init["speeds"]) == (54.2, 30.0, 100.0, 141)
+        assert "ridechaos explore --config FILE" in conf
+
+        # the TOML opens the same view; SIGTERM stops that server while a window computes
+        (tmp_path / "view.toml").write_text(conf.replace("speed = 54.2", "speed = 61.5")
+                                            .replace("to = 100.0", "to = 60.0"))  # fmt: skip
+        port = _port()
+        proc = _start(["--config", str(tmp_path / "view.toml")], port)
+        try:
+            again = browser.new_page(viewport={"width": 1300, "height": 1500})
+            again.goto(f"http://127.0.0.1:{port}/")
+            again.wait_for_function(READY, timeout=180_000)
+            assert again.get_by_label("speed [km/h]").input_value() == "61.5"
+            assert again.get_by_label("to [km/h]").input_value() == "60.0"
+            again.get_by_text("61.5 km/h").first.wait_for(timeout=60_000)
+            again.wait_for_function("() => Bokeh.documents[0].get_model_by_name('bif_source')"
+                                    ".data.x.length > 0", timeout=180_000)  # fmt: skip
+            again.get_by_label("speeds").fill("701")
+            again.get_by_role("button", name="compute window").click()
+            again.get_by_text("computing 30–60 km/h, 701 speeds").first.wait_for(timeout=30_000)
+            t0 = time.perf_counter()
+            proc.terminate()
+            rc = proc.wait(timeout=10)
+            stop_s = time.perf_counter() - t0
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+        browser.close()
+    assert rc in (0, 143, -15) and stop_s < 3.0, (rc, stop_s)
+    assert rc == 0 and "stopped" in proc.stderr.read()

@@ -76,7 +76,8 @@ def build_app(initial: dict | None = None):
     top of the chosen preset."""
     import panel as pn
     from bokeh.events import SelectionGeometry, Tap
-    from bokeh.models import BoxSelectTool, ColumnDataSource, HoverTool, Range1d, Span
+    from bokeh.models import (BasicTickFormatter, BoxSelectTool, ColumnDataSource, HoverTool,
+                              Range1d, Span)
     from bokeh.plotting import figure
 
     from ridechaos.explore import _compute as C
@@ -140,6 +141,10 @@ def build_app(initial: dict | None = None):
     f_poinc = figure(title="Poincaré map y(nT)", name="poincare", x_range=Range1d(-1, 1),
                      y_range=Range1d(-1, 1), **kw)  # fmt: skip
     f_poinc.scatter("x", "y", source=src["poincare_source"], size=4, color="#d62728")
+    for ax in (*f_poinc.axis, *f_phase.axis):  # few ticks: long labels do not run together
+        ax.ticker.desired_num_ticks = 4
+    for ax in f_poinc.axis:
+        ax.formatter = BasicTickFormatter(precision=2, power_limit_low=-3)
     f_poinc.add_tools(HoverTool(tooltips=[("n", "@n"), ("x", "@x_value{0.000000000}"),
                                           ("y", "@y_value{0.000000000}")]))  # fmt: skip
     f_hist = figure(title="time history (last 30 periods)", name="history",
