@@ -166,6 +166,7 @@ def test_toml_round_trips_through_explore_config(tmp_path):
     ("[vehicle]\nm_b = -5.0\n", "[vehicle]"),
 ])  # fmt: skip
 def test_config_refuses_every_key_it_does_not_apply(tmp_path, capsys, toml, names):
+    pytest.importorskip("panel")  # the command asks for Panel before it reads the file
     from ridechaos.cli import main
 
     path = tmp_path / "c.toml"
@@ -187,6 +188,7 @@ def test_config_applies_vehicle_parameters(tmp_path):
 
 
 def test_host_that_does_not_resolve_is_one_line_before_any_network_call(capsys, monkeypatch):
+    pytest.importorskip("panel")
     import ridechaos.cli._explore as E
     import ridechaos.explore._app as A
 

@@ -43,6 +43,7 @@ DEFAULT_TESTS = [
     "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py",
     "tests/test_tangent.py", "tests/test_cli.py", "tests/test_cli_analysis.py", "tests/test_roads.py",
     "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
+    "tests/test_explore_units.py",
 ]  # fmt: skip
 
 
@@ -273,6 +274,22 @@ MUTANTS = [
            "every vehicle runs the common path: other exponents, stops and active forces ignored"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
+    Mutant("M67", "explore", "explore/_compute.py",
+           "    span = max(1.1 * spread, MIN_SPAN_TOLERANCES * tolerance)\n",
+           "    span = 1.1 * spread\n",
+           "explorer: the Poincaré map autoscales to rounding noise again"),
+    Mutant("M68", "explore", "explore/_files.py",
+           'rows.append(f"{float(x)!r},{c},{float(y)!r}")', 'rows.append(f"{x!r},{c},{y!r}")',
+           "explorer: the window CSV writes np.float64(...) instead of numbers"),
+    Mutant("M69", "explore", "cli/_explore.py", "            if key not in allowed:\n",
+           "            if key not in allowed and False:\n",
+           "explore --config: a key the explorer does not take is dropped without a word"),
+    Mutant("M70", "explore", "cli/_explore.py", "    _resolve(host)\n", "",
+           "explore --host: an unresolvable name reaches the socket calls"),
+    Mutant("M71", "explore", "explore/_compute.py",
+           "    return max(d for d in range(1, max(1, n // samples_per_period) + 1) if n % d == 0)\n",
+           "    return n // samples_per_period if n % samples_per_period == 0 else 1\n",
+           "explorer: steps per period not a multiple of 32 keep every step (no thinning)"),
 ]  # fmt: skip
 
 

@@ -76,8 +76,7 @@ def build_app(initial: dict | None = None):
     top of the chosen preset."""
     import panel as pn
     from bokeh.events import SelectionGeometry, Tap
-    from bokeh.models import (BasicTickFormatter, BoxSelectTool, ColumnDataSource, HoverTool,
-                              Range1d, Span)
+    from bokeh.models import BasicTickFormatter, BoxSelectTool, ColumnDataSource, HoverTool, Range1d, Span
     from bokeh.plotting import figure
 
     from ridechaos.explore import _compute as C
