@@ -154,6 +154,10 @@ def _step_split(system, t, y, m, h, counts=None, max_splits=16):
             g0 = system.surfaces(tc, y)
             g1 = system.surfaces(t_end, y1)
             hit = _crossed(g0, g1, n_sw, entered)
+            if entered is not None:
+                # zero up to rounding on the surface just crossed: a value of the side entered
+                # keeps the root finder's bracket on the crossing back, not on this one
+                g0[entered[0]] = entered[1] * max(abs(g1[entered[0]]), 1e-300)
             if hit.size:
                 ths = [_switch_fraction(system, tc, y, rest, g0, g1, j) for j in hit]
                 k = int(hit[int(np.argmin(ths))])
@@ -169,6 +173,18 @@ def _step_split(system, t, y, m, h, counts=None, max_splits=16):
         hs = theta * rest
         ys, st = _rk4_stages(system, tc, y, hs)
         ts = tc + hs
+        # a surface that changes sign on the way to that crossing and back before the step's
+        # end (e.g. x = d around a maximum of x located at v = 0) is crossed first
+        for _ in range(g0.size):
+            gs = system.surfaces(ts, ys)
+            earlier = [j for j in _crossed(g0, gs, n_sw, entered) if j != k]
+            if not earlier:
+                break
+            ths = [_switch_fraction(system, tc, y, hs, g0, gs, j) for j in earlier]
+            k = int(earlier[int(np.argmin(ths))])
+            hs *= min(ths)
+            ys, st = _rk4_stages(system, tc, y, hs)
+            ts = tc + hs
         if m is not None:
             aug = np.hstack([m, np.zeros((n, 1))])
             td = np.append(tau, 0.0) if moved else None
@@ -434,6 +450,11 @@ def _correct(evaluate, x_pred, t, x_prev, ds, tol, max_iter, pscale):
         r = py - y
         if not (np.all(np.isfinite(r)) and np.all(np.isfinite(m))):
             return None
+        if it > 4 and max(np.max(np.abs(r)), abs(np.dot(t, x - x_prev) - ds)) < 0.1 * tol * (
+                1.0 + np.max(np.abs(x))):  # fmt: skip
+            # on the branch to tolerance while the steps stall at rounding (a Jacobian near a
+            # grazing, where the crossing times' sensitivity grows without bound)
+            return x, m, tr, it, float(np.max(np.abs(r)))
         if fp is None:
             fp = _fp(evaluate, y, p, 1e-6 * pscale)
         jac = np.vstack([np.hstack([m - np.eye(d), fp[:, None]]), t[None, :]])
@@ -607,6 +628,11 @@ def _locate_grazing(evaluate, events_of, xa, xb, ev_a, tol, max_iter, pscale, lo
         s = 0.5 * (lo + hi)
         x0 = xa + s * chord
         got = _correct(evaluate, x0, t, x0, 0.0, tol, max_iter, pscale)
+        if got is None:
+            # at a grazing the split map is continuous only to about 1e-10 (a crossing pair
+            # that the step's checks see or miss), so Newton can stall above ``tol``: the
+            # trial's signature needs the branch to 1e-8, not to ``tol``
+            got = _correct(evaluate, x0, t, x0, 0.0, max(tol, 1e-8), max_iter, pscale)
         if got is None:
             return None
         x = got[0]
