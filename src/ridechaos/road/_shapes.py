@@ -66,6 +66,11 @@ def hump_shape(shape: str = "circular", height: float = 0.075, length: float = 3
     if not (math.isfinite(h) and 0 <= h <= 0.5):
         raise ValueError(f"hump height must be between 0 and 0.5 m, got {height!r}")
     L = _positive("hump length", length)
+    if ramp is not None and shape not in ("trapezoid", "flat-top"):
+        raise ValueError(f"ramp length applies to trapezoid and flat-top humps only; a {shape} "
+                         f"hump has none, got ramp={ramp!r}")  # fmt: skip
+    if dx is not None:
+        _positive("dx", dx)
     if shape in ("trapezoid", "flat-top"):
         a = (L / 4 if shape == "trapezoid" else 13 * h) if ramp is None else ramp
         a = _positive("ramp length", a)
@@ -105,6 +110,8 @@ def humps(shape: str = "circular", height: float = 0.075, length: float = 3.7,
     if count > 1 and not (math.isfinite(spacing) and spacing >= length):
         raise ValueError(f"spacing (start to start) must be at least the hump length {length:g} m,"
                          f" got {spacing!r}")  # fmt: skip
+    if not (math.isfinite(spacing) and spacing > 0):  # one hump: no neighbour, still a length
+        raise ValueError(f"spacing (start to start) must be a finite number > 0 m, got {spacing!r}")
     for nm, v in (("run_in", run_in), ("run_out", run_out)):
         if not (math.isfinite(v) and v >= 0):
             raise ValueError(f"{nm} must be a finite number >= 0 m, got {v!r}")
@@ -175,6 +182,10 @@ def iso8608(road_class: str = "C", length: float = 200.0, seed: int = 0, dx: flo
     g0 = iso8608_gd(road_class, level)
     L = _positive("length", length)
     dx = _positive("dx", dx)
+    if not (isinstance(run_in, int | float) and math.isfinite(run_in) and run_in >= 0):
+        raise ValueError(f"run_in must be a finite number >= 0 m, got {run_in!r}")
+    if not (isinstance(seed, int | np.integer) and seed >= 0):
+        raise ValueError(f"seed must be a whole number >= 0, got {seed!r}")
     n_lo, n_hi = float(band[0]), float(band[1])
     if not (0 < n_lo < n_hi <= 0.5 / dx):
         raise ValueError(f"band must satisfy 0 < low < high <= 1 / (2 dx) = {0.5 / dx:g} "
