@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -12,7 +13,7 @@ from ridechaos.analysis._names import MAP_PARAMETERS
 from ridechaos.io._files import check_writable, write_text
 from ridechaos.units import kmh_to_ms
 
-from ._common import Progress, exact_kmh, kmh_grid
+from ._common import Progress, exact_kmh, grid_count, kmh_grid
 from ._common import clean_json as _clean
 from ._options import with_model
 
@@ -48,10 +49,10 @@ def advise(vehicle, road, numerics, v_from, v_to, step, max_total, max_travel, m
     from ridechaos.integrate import check_sweep_work
 
     limits = AdviceLimits(max_total, max_travel, max_lift_off, seat_offset)
+    speeds = kmh_grid(v_from, v_to, step, numerics)
+    check_sweep_work(kmh_to_ms(speeds), road, numerics)
     if not no_files:
         check_writable(out)
-    speeds = kmh_grid(v_from, v_to, step)
-    check_sweep_work(kmh_to_ms(speeds), road, numerics)
     bar = Progress("classifying", len(speeds), not quiet)
     ds = exact_kmh(constant_sweep(kmh_to_ms(speeds), vehicle, road, numerics, progress=bar),
                    speeds)  # fmt: skip
@@ -93,9 +94,9 @@ def _values(text: str) -> np.ndarray:
     try:
         if ":" in text:
             lo, hi, st = (float(x) for x in text.split(":"))
-            if not st > 0 or hi < lo:
+            if not (st > 0 and hi >= lo and math.isfinite(lo) and math.isfinite(hi)):
                 raise ValueError
-            return lo + st * np.arange(int(np.floor((hi - lo) / st + 1e-9)) + 1)
+            return lo + st * np.arange(grid_count(lo, hi, st, "--values"))
         return np.array([float(x) for x in text.split(",")])
     except ValueError:
         raise click.BadParameter(f"expected LO:HI:STEP or a comma list of numbers, got {text!r}",
@@ -128,16 +129,18 @@ def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v
     from ridechaos.plot import plot_chaos_map, save_figure
 
     values = _values(values_text)
-    speeds = kmh_grid(v_from, v_to, step)
+    speeds = kmh_grid(v_from, v_to, step, numerics)
     if boundary_curves and boundary_step is None:
         raise click.UsageError("--boundary-curves needs --boundary-step (the curves start from "
                                "the per-speed boundary)")  # fmt: skip
-    check_writable(out)
+    b_speeds = None if boundary_step is None else kmh_grid(v_from, v_to, boundary_step,
+                                                             hint="--boundary-step")
     from ridechaos.integrate import check_sweep_work
 
     for _ in values:  # one sweep per value; the road's period may change with it
         check_sweep_work(kmh_to_ms(speeds), road, numerics, what=f"this map of {len(values)} x "
                          f"{len(speeds)} points")  # fmt: skip
+    check_writable(out)
     bar = Progress(f"map over {parameter}", len(values), not quiet)
     ds = chaos_map(kmh_to_ms(speeds), parameter, values, vehicle, road, numerics, progress=bar)
     if "speed_kmh" in ds.coords:
@@ -145,7 +148,6 @@ def chaos_map_command(vehicle, road, numerics, parameter, values_text, v_from, v
     if boundary_step is not None:
         from ridechaos.analysis import stability_boundary
 
-        b_speeds = kmh_grid(v_from, v_to, boundary_step)
         bar = Progress("stability boundary (continuation)", len(b_speeds), not quiet)
         bnd = stability_boundary(kmh_to_ms(b_speeds), parameter, float(values.min()),
                                  float(values.max()), vehicle, road, numerics, progress=bar)  # fmt: skip

@@ -50,16 +50,50 @@ def write_regions(rows: list[dict], folder: Path, stem: str = "regions") -> list
     return [csv_path, json_path]
 
 
-def kmh_grid(lo: float, hi: float, step: float) -> np.ndarray:
-    """Speeds from ``lo`` to ``hi`` km/h every ``step`` (both ends included when on the grid)."""
+# the most values a grid of the command line may hold (80 MB of float64): a finer grid is a
+# typing slip, refused before it is allocated
+MAX_GRID_POINTS = 10_000_000
+
+
+def grid_count(lo: float, hi: float, step: float, hint: str = "--step",
+               max_points: int = MAX_GRID_POINTS) -> int:  # fmt: skip
+    """How many values ``lo, lo + step, ..., <= hi`` holds, counted without making them;
+    ``click.BadParameter`` (on ``hint``) when that is more than ``max_points``."""
+    count = math.floor((hi - lo) / step + 1e-9) + 1 if math.isfinite((hi - lo) / step) else math.inf
+    if not count <= max_points:
+        raise click.BadParameter(f"a step of {step:g} from {lo:g} to {hi:g} makes {float(count):.3g} "
+                                 f"grid values; at most {max_points:,}: use a coarser step",
+                                 param_hint=hint)  # fmt: skip
+    return int(count)
+
+
+def kmh_grid(lo: float, hi: float, step: float, numerics=None, hint: str = "--step") -> np.ndarray:
+    """Speeds from ``lo`` to ``hi`` km/h every ``step`` (both ends included when on the grid).
+
+    The grid is counted before it is made: more than ``MAX_GRID_POINTS`` speeds, or (with
+    ``numerics``) more than a sweep's work bound allows even before the transients, are refused
+    without allocating them.
+    """
     import numpy as np
 
-    for name, v in (("--from", lo), ("--to", hi), ("--step", step)):
+    for name, v in (("--from", lo), ("--to", hi), (hint, step)):
         if not (math.isfinite(v) and v > 0):
             raise click.BadParameter(f"must be a speed > 0 km/h, got {v}", param_hint=name)
     if hi < lo:
         raise click.BadParameter(f"--to ({hi}) must not be below --from ({lo})", param_hint="--to")
-    n = int(math.floor((hi - lo) / step + 1e-9)) + 1
+    if numerics is not None:
+        from ridechaos.integrate._api import MAX_STEPS
+
+        # every speed records numerics.periods periods: a lower bound of the sweep's work
+        count = (hi - lo) / step + 1
+        steps = count * numerics.periods * numerics.steps_per_period
+        if not steps <= MAX_STEPS:
+            raise click.BadParameter(
+                f"{step:g} km/h from {lo:g} to {hi:g} makes {count:.3g} speeds: at least "
+                f"{steps:.3g} RK4 steps ({numerics.periods} recorded periods x "
+                f"{numerics.steps_per_period} steps each; the bound is {MAX_STEPS:.0e}); use a "
+                "coarser step", param_hint=hint)  # fmt: skip
+    n = grid_count(lo, hi, step, hint)
     # each grid value is the decimal number a person would write (30.01, not 30.010000000000002):
     # rounded to the decimals of --from and --step, so it round-trips through JSON and CSV
     decimals = max(_decimals(lo), _decimals(step))

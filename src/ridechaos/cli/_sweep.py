@@ -87,6 +87,10 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
     from ridechaos.io import check_writable, save_dataset
     from ridechaos.plot import plot_bifurcation, save_figure
 
+    if mode not in ("accelerate", "decelerate"):
+        # the grid and its work are checked before anything is written
+        speeds = kmh_grid(v_from, v_to, step, numerics)
+        check_sweep_work(kmh_to_ms(speeds), road, numerics)
     folder = check_writable(Path(out))
     written = []
     if mode in ("accelerate", "decelerate"):
@@ -103,8 +107,6 @@ def sweep(vehicle, road, numerics, v_from, v_to, step, mode, compare_transient, 
                  "to_kmh": None, "n_speeds": int(ds.sizes["sample"]), "boundary_kmh": None}]
         written += write_regions(note, folder)
     else:
-        speeds = kmh_grid(v_from, v_to, step)
-        check_sweep_work(kmh_to_ms(speeds), road, numerics)
         client = make_client(scheduler, workers)
         try:
             ds = run_sweep(vehicle, road, numerics, speeds, mode, not quiet,
