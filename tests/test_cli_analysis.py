@@ -71,3 +71,62 @@ def test_bad_input_exit_2(argv, words, capsys, tmp_path):
     assert main([*argv, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and words in err
+
+
+def _short_record_lle(speed_kmh, h, numerics):
+    """The exponent of the ``numerics.periods`` record alone, as a sweep computes it."""
+    from ridechaos.analysis import constant_sweep
+
+    ds = constant_sweep([rc.kmh_to_ms(speed_kmh)], road=rc.HumpField(h=h), numerics=numerics)
+    return float(ds["lle"].values[0]), float(ds["lle_uncertainty"].values[0])
+
+
+def test_analyze_reports_the_extended_exponent_and_keeps_the_short_one(capsys):
+    """Where the record extends itself, ``lle`` is the longer record's estimate, the class and
+    its reason are read with it, and the short record's estimate stays beside it."""
+    assert main(["analyze", "--speed", "29.5", "--hump-height", "0.09", "--json", "--no-files",
+                 *FAST]) == 0  # fmt: skip
+    obj = json.loads(capsys.readouterr().out)
+    ext, short = obj["lle_extended"], obj["lle_short"]
+    assert ext is not None and ext["periods"] > 40  # 40 periods were extended
+    assert obj["lle"] == ext["lle"] and obj["lle_uncertainty"] == ext["uncertainty"]
+    assert obj["lle_periods"] == ext["periods"]
+    want = _short_record_lle(29.5, 0.09, rc.Numerics(transient=3, periods=40, steps_per_period=64))
+    assert short["periods"] == 40
+    assert short["lle"] == pytest.approx(want[0], rel=1e-12)
+    assert short["uncertainty"] == pytest.approx(want[1], rel=1e-12)
+    assert short["lle"] != obj["lle"]
+    assert short["uncertainty"] > 10 * obj["lle_uncertainty"]  # the short record is far coarser
+    # the reason cites the reported exponent, not the short one
+    assert f"LLE {obj['lle']:.3g}" in obj["reason"]
+    assert f"{short['lle']:.3g}" not in obj["reason"]
+    # and the class is the same rules read with it: positive beyond its band is chaotic
+    band = max(3 * obj["lle_uncertainty"], obj["thresholds"]["lle_floor_used"])
+    assert obj["lle"] > band and obj["class"] == "chaotic"
+    assert short["class"] == "undetermined" and "within" in short["reason"]
+
+
+def test_analyze_text_names_the_record_of_its_exponent(capsys):
+    assert main(["analyze", "--speed", "29.5", "--hump-height", "0.09", "--no-files",
+                 *FAST]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "over 10240 periods" in out and "the 40-period record gave" in out
+
+
+def test_analyze_without_extension_reports_the_short_record(capsys):
+    assert main(["analyze", "--speed", "54.2", "--json", "--no-files"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["class"] == "period-1" and obj["lle_extended"] is None
+    assert obj["lle_periods"] == 300
+    assert obj["lle"] == obj["lle_short"]["lle"] and obj["reason"] == obj["lle_short"]["reason"]
+
+
+def test_analyze_at_29_5_kmh_over_90_mm_humps_reports_the_long_run_exponent(capsys):
+    """The issue's case: the 300-period record says 0.228 +- 0.064 1/s, the extended one about
+    0.14-0.15 (independent long runs: 0.15 +- 0.01); ``lle`` and the reason are the latter."""
+    assert main(["analyze", "--speed", "29.5", "--hump-height", "0.09", "--json",
+                 "--no-files"]) == 0  # fmt: skip
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["lle_short"]["lle"] > 0.2 and obj["lle_short"]["periods"] == 300
+    assert 0.12 < obj["lle"] < 0.17 and obj["lle"] == obj["lle_extended"]["lle"]
+    assert obj["class"] == "chaotic" and f"LLE {obj['lle']:.3g} 1/s" in obj["reason"]

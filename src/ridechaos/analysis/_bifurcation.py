@@ -36,13 +36,21 @@ if TYPE_CHECKING:
 
 
 def classify_arrays(speeds, log_stretch, section, status, vehicle: Vehicle, road: HumpField,
-                    thresholds: Thresholds = Thresholds()) -> dict:  # fmt: skip
+                    thresholds: Thresholds = Thresholds(), exponents=None) -> dict:  # fmt: skip
     """The evidence and the class of each speed from the arrays of a sweep run with
     ``lyapunov=True`` (``run_strobe``'s ``stretch``, ``section`` and ``status``): a dict of
     arrays ``lle``, ``lle_uncertainty``, ``section_drift``, ``period``, ``closed_curve_score``,
-    ``motion_class``, ``reason`` (speed) and the ``lle_floor`` used."""
+    ``motion_class``, ``reason`` (speed) and the ``lle_floor`` used.
+
+    ``exponents``, optional: ``(lle, uncertainty)`` arrays over the speeds (1/s) that stand in
+    for the estimate from ``log_stretch``, e.g. a longer record's (``extended_exponents``); the
+    rules and thresholds are the same, only the exponent they read is the better one.
+    """
     period_s = road.period / np.atleast_1d(np.asarray(speeds, dtype=float))
-    lle, se = lle_estimate(log_stretch, period_s)
+    if exponents is None:
+        lle, se = lle_estimate(log_stretch, period_s)
+    else:
+        lle, se = (np.atleast_1d(np.asarray(x, dtype=float)) for x in exponents)
     scaled = scaled_displacements(section, section_scales(road.h, vehicle.wheelbase))
     drift = section_drift(scaled)
     floor = thresholds.lle_floor if thresholds.lle_floor is not None else default_floor(vehicle)

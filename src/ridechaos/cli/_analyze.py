@@ -40,13 +40,14 @@ def analyze(vehicle, road, numerics, speed, variables, figure_label, out, no_fil
         click.echo(json.dumps(result))
     else:
         click.echo(f"{speed:g} km/h: {result['class']} ({result['reason']})")
-        click.echo(f"  LLE {result['lle']:.4g} ± {result['lle_uncertainty']:.2g} 1/s, "
-                   f"section drift {result['section_drift']:.2e}, 0-1 test K = "
-                   f"{result['zero_one_K']}")  # fmt: skip
-        ext = result.get("lle_extended")
+        click.echo(f"  LLE {result['lle']:.4g} ± {result['lle_uncertainty']:.2g} 1/s over "
+                   f"{result['lle_periods']} periods, section drift {result['section_drift']:.2e}, "
+                   f"0-1 test K = {result['zero_one_K']}")  # fmt: skip
+        ext, short = result.get("lle_extended"), result["lle_short"]
         if ext:
-            click.echo(f"  extended record: LLE {ext['lle']:.4g} ± {ext['uncertainty']:.2g} 1/s "
-                       f"over {ext['periods']} periods ({ext['stopped_by']})")  # fmt: skip
+            click.echo(f"  record extended to {ext['periods']} periods ({ext['stopped_by']}); the "
+                       f"{short['periods']}-period record gave LLE {short['lle']:.4g} ± "
+                       f"{short['uncertainty']:.2g} 1/s: {short['class']} ({short['reason']})")
         click.echo("  spectrum [1/s]: " + ", ".join(f"{x:.3g}" for x in result["spectrum"]))
         for f in result.get("files", []):
             click.echo(f"wrote {f}")

@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from ridechaos.analysis import halfcar_spectrum, zero_one_test
 from ridechaos.io import jsonable, section_json
 from ridechaos.model import STATE_NAMES
@@ -14,7 +16,14 @@ from ridechaos.units import kmh_to_ms
 
 def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
     """The JSON-able evidence and class of one speed (the classifier of ``constant_sweep`` on
-    its arrays: no dataset is made, so no xarray is imported)."""
+    its arrays: no dataset is made, so no xarray is imported).
+
+    ``lle`` and ``lle_uncertainty`` (1/s) are the best estimate computed: the extended record's
+    (``lle_extended``) where the short one was extended, else the short record's; ``lle_periods``
+    says over how many periods. ``class`` and ``reason`` are the classifier's rules read with that
+    estimate. ``lle_short`` keeps the ``numerics.periods`` record's exponent, uncertainty, class
+    and reason as evidence.
+    """
     from ridechaos.analysis._bifurcation import classify_arrays, thresholds_json
     from ridechaos.analysis._classify import Thresholds
     from ridechaos.integrate import configuration, run_strobe
@@ -27,7 +36,9 @@ def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
     cls = str(c["motion_class"][0])
     spectrum, _ = halfcar_spectrum(v, vehicle, road, numerics)
     k01 = zero_one_test(sec[:, 0]) if sec.shape[0] >= 100 and cls != "diverged" else None
-    extended = None
+    extended, record = None, int(numerics.periods)
+    short = {"lle": jsonable(c["lle"][0]), "uncertainty": jsonable(c["lle_uncertainty"][0]),
+             "periods": int(numerics.periods), "class": cls, "reason": str(c["reason"][0])}
     if cls in ("chaotic", "undetermined", "quasi-periodic") and road.n_humps is None:
         # a finite-time exponent of 300 periods can be far from the long-run one: the record
         # grows fourfold until the uncertainty is a tenth of the exponent, or the cap
@@ -38,6 +49,12 @@ def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
                     "periods": int(e["periods"][0]), "converged": bool(e["converged"][0]),
                     "stopped_by": "uncertainty below a tenth of |lle|" if e["converged"][0]
                     else "the cap on the record's length"}  # fmt: skip
+        if np.isfinite(e["lle"][0]) and np.isfinite(e["uncertainty"][0]):
+            # the longer record's exponent is the better one: the class and its reason are
+            # the same rules read with it, the short record's stays beside it as evidence
+            c = classify_arrays([v], stretch, section, status, vehicle, road, thresholds,
+                                exponents=(e["lle"][:1], e["uncertainty"][:1]))  # fmt: skip
+            cls, record = str(c["motion_class"][0]), extended["periods"]
     cfg = configuration(vehicle, road, numerics, None, lyapunov=True, sweep_mode="independent")
     return {
         "speed_kmh": speed_kmh,
@@ -46,6 +63,8 @@ def analyze_speed(vehicle, road, numerics, speed_kmh: float) -> dict:
         "reason": str(c["reason"][0]),
         "lle": jsonable(c["lle"][0]),
         "lle_uncertainty": jsonable(c["lle_uncertainty"][0]),
+        "lle_periods": record,
+        "lle_short": short,
         "section_drift": jsonable(c["section_drift"][0]),
         "closed_curve_score": jsonable(c["closed_curve_score"][0]),
         "spectrum": [jsonable(x) for x in spectrum],
