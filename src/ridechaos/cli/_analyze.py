@@ -10,11 +10,11 @@ import click
 from ridechaos.io._files import check_writable
 from ridechaos.model._layout import DISPLACEMENT_NAMES as FOUR
 
-from ._options import with_model
+from ._options import Required, with_model
 
 
 @click.command()
-@click.option("--speed", type=float, required=True, help="constant speed [km/h]")
+@click.option("--speed", type=float, cls=Required, help="constant speed [km/h]")
 @click.option("--variable", "variables", type=click.Choice(FOUR), multiple=True,
               help="variable(s) for the four-panel figure  [default: all four]")
 @click.option("--figure-label", default=None, help="label for the figures' titles (e.g. 'Fig. 9')")

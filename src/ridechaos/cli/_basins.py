@@ -11,11 +11,11 @@ import click
 from ridechaos.io._files import check_writable, write_text
 from ridechaos.units import kmh_to_ms
 
-from ._options import with_model
+from ._options import Required, with_model
 
 
 @click.command()
-@click.option("--speed", type=float, required=True, help="speed [km/h]")
+@click.option("--speed", type=float, cls=Required, help="speed [km/h]")
 @click.option("--samples", type=click.IntRange(1, 100_000), default=256, show_default=True,
               help="initial states (a scrambled Sobol sequence over the box)")
 @click.option("--seed", type=int, default=0, show_default=True, help="seed of the sequence")

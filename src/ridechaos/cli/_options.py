@@ -65,17 +65,13 @@ def take_vehicle(kwargs: dict) -> Vehicle:
     ``kwargs``."""
     from ridechaos.model._presets import vehicle_preset
 
-    ctx = click.get_current_context(silent=True)
-    explicit = kwargs.get("_explicit", set())
     name = kwargs.pop("vehicle_name", "paper")
     changes = {}
     for fld in dataclasses.fields(Vehicle):
         if fld.name == "stop_table":
             continue
         value = kwargs.pop(fld.name)
-        src = ctx.get_parameter_source(fld.name) if ctx is not None else None
-        given = fld.name in explicit or (src is not None and src.name == "COMMANDLINE")
-        if given or name == "paper":
+        if given(fld.name) or name == "paper":
             changes[fld.name] = value
     return vehicle_preset(name, **changes)
 
@@ -136,13 +132,11 @@ def take_model(kwargs: dict) -> tuple[Vehicle, HumpField, Numerics]:
     if road_text is not None:
         from ridechaos.road._periodic import parse_periodic
 
-        ctx = click.get_current_context(silent=True)
-        explicit = kwargs.get("_explicit", set())
-        given = [k for k in shape if k in explicit or (ctx is not None and getattr(
-            ctx.get_parameter_source(k), "name", "") == "COMMANDLINE")]  # fmt: skip
-        if given:
-            raise click.UsageError(f"--road replaces the trapezoid flags; drop "
-                                   f"{', '.join('--' + g.replace('_', '-') for g in given)}")
+        clash = [k for k in shape if given(k)]
+        if clash:
+            keys = {v: k for k, v in MODEL_TABLES["road"].items()}
+            raise click.UsageError("--road (road.road) replaces the trapezoid flags; drop " + ", ".join(
+                f"--{g.replace('_', '-')} (road.{keys[g]})" for g in clash))  # fmt: skip
         try:
             road = parse_periodic(road_text, kwargs.pop("humps"), kwargs.pop("start"))
         except ValueError as exc:
@@ -151,14 +145,16 @@ def take_model(kwargs: dict) -> tuple[Vehicle, HumpField, Numerics]:
         road = HumpField(h=shape["hump_height"], S1=shape["hump_length"], S2=shape["gap"],
                          a=shape["ramp"], n_humps=kwargs.pop("humps"),
                          start=kwargs.pop("start"))  # fmt: skip
-    kwargs.pop("_explicit", None)
     numerics = Numerics(steps_per_period=kwargs.pop("steps_per_period"),
                         transient=kwargs.pop("transient"), periods=kwargs.pop("periods"))
     return vehicle, road, numerics
 
 
-# config-file sections and the flags (parameter names) their keys set
-_SECTIONS = {
+# The model's config-file tables and the parameters (flag names) their keys set: the same keys
+# as the Python API (m_b, h, S1, steps_per_period, ...). A command reads a table's key where it
+# has the parameter: the constant-speed commands all of them, plan and ride [vehicle] and
+# road.road (their --road text). Each command also reads a table named after it.
+MODEL_TABLES = {
     "vehicle": {**{f.name: f.name for f in dataclasses.fields(Vehicle) if f.name != "stop_table"},
                 "preset": "vehicle_name"},
     "road": {"h": "hump_height", "S1": "hump_length", "S2": "gap", "a": "ramp",
@@ -166,12 +162,52 @@ _SECTIONS = {
     "numerics": {"steps_per_period": "steps_per_period", "transient": "transient",
                  "periods": "periods"},
 }  # fmt: skip
+_SECTIONS = MODEL_TABLES  # the name the explorer and older code read
+_MODEL_PARAMS = {name for table in MODEL_TABLES.values() for name in table.values()}
+_NOT_CONFIG = ("config_file", "help")
+_GIVEN = "ridechaos.config_given"  # ctx.meta: the parameters a config file set
+
+
+def command_key(param: click.Parameter) -> str:
+    """The key of an option in its command's own table: its first long flag, ``-`` as ``_``
+    (``--no-files`` -> ``no_files``, ``--json`` -> ``json``)."""
+    longs = [o for o in getattr(param, "opts", []) if o.startswith("--")]
+    return (longs[0] if longs else param.name).lstrip("-").replace("-", "_")
+
+
+def config_schema(command: click.Command, name: str) -> dict[str, dict[str, click.Parameter]]:
+    """The tables a command's ``--config`` file may hold, each as key -> the parameter it sets:
+    the model tables (only the keys whose parameter the command has) and ``[<name>]`` with the
+    command's own options."""
+    params = {p.name: p for p in command.params if isinstance(p, click.Option)}
+    schema = {}
+    for table, keys in MODEL_TABLES.items():
+        have = {key: params[pname] for key, pname in keys.items() if pname in params}
+        if have:
+            schema[table] = have
+    own = {command_key(p): p for pname, p in params.items()
+           if pname not in _MODEL_PARAMS and pname not in _NOT_CONFIG}  # fmt: skip
+    if own:
+        schema[name] = own
+    return schema
+
+
+def given(name: str, ctx: click.Context | None = None) -> bool:
+    """Whether parameter ``name`` was set on the command line or by the config file (and so
+    overrides a preset's value)."""
+    ctx = ctx or click.get_current_context(silent=True)
+    if ctx is None:
+        return False
+    src = ctx.get_parameter_source(name)
+    return (src is not None and src.name == "COMMANDLINE") or name in ctx.meta.get(_GIVEN, ())
 
 
 def apply_config(path: str, kwargs: dict) -> None:
-    """Fill ``kwargs`` from a TOML file with ``[vehicle]``, ``[road]``, ``[numerics]`` tables
-    (keys as in the Python API: ``m_b``, ``h``, ``S1``, ``steps_per_period``, ...). Flags given
-    on the command line win over the file; unknown keys and wrong types are refused."""
+    """Fill ``kwargs`` from a TOML file of the tables the running command reads
+    (:func:`config_schema`). Every key of every table is applied or refused: an unknown table,
+    another command's table, a key the command does not use and a value of the wrong type are
+    one-line errors naming the file, the table and the key, with what is allowed. Flags given on
+    the command line win over the file."""
     import tomllib
 
     ctx = click.get_current_context()
@@ -184,56 +220,134 @@ def apply_config(path: str, kwargs: dict) -> None:
     except tomllib.TOMLDecodeError as exc:
         raise click.BadParameter(f"{path} is not valid TOML: {exc}", param_hint="--config") from None
     command = ctx.info_name
-    own = {p.name: p for p in ctx.command.params
-           if p.name not in {n for sec in _SECTIONS.values() for n in sec.values()}
-           and p.name not in ("config_file", "help")}  # fmt: skip
-    for section, table in data.items():
-        if section == command and isinstance(table, dict):
-            _apply_command_table(path, command, table, own, kwargs, ctx)
-            continue
-        if section not in _SECTIONS or not isinstance(table, dict):
-            raise click.BadParameter(f"{path}: unknown section [{section}]; allowed: "
-                                     f"{', '.join([*_SECTIONS, command])}",
-                                     param_hint="--config")  # fmt: skip
-        for key, value in table.items():
-            if key not in _SECTIONS[section]:
-                raise click.BadParameter(f"{path}: unknown key {section}.{key}; allowed: "
-                                         f"{', '.join(_SECTIONS[section])}", param_hint="--config")
-            name = _SECTIONS[section][key]
-            want = str if name in ("force_law", "vehicle_name", "road_text") else int if name in (
-                "steps_per_period", "periods", "humps") else float  # fmt: skip
-            ok = isinstance(value, want) or (want is float and isinstance(value, int))
-            if isinstance(value, bool) or not ok:
-                raise click.BadParameter(f"{path}: {section}.{key} = {value!r} must be a "
-                                         f"{want.__name__}", param_hint="--config")
-            src = ctx.get_parameter_source(name)
-            if src is None or src.name != "COMMANDLINE":
-                kwargs[name] = float(value) if want is float else value
-                kwargs.setdefault("_explicit", set()).add(name)
+    schema = config_schema(ctx.command, command)
+    set_here = ctx.meta.setdefault(_GIVEN, set())
+
+    def refuse(msg):
+        raise click.BadParameter(f"{path}: {msg}", param_hint="--config")
+
+    for table, values in data.items():
+        if not isinstance(values, dict):
+            refuse(f"top-level key {table!r}: every key belongs in a table; allowed: "
+                   f"{', '.join(f'[{t}]' for t in schema)}")
+        if table not in schema:
+            from ridechaos.cli._registry import COMMANDS
+
+            what = (f"section [{table}] is read by 'ridechaos {table}', not by {command}"
+                    if table in COMMANDS else f"unknown section [{table}] for {command}")
+            refuse(f"{what}; allowed: {', '.join(f'[{t}]' for t in schema)}")
+        keys = schema[table]
+        for key, value in values.items():
+            param = keys.get(key if table in MODEL_TABLES else key.replace("-", "_"))
+            if param is None:
+                elsewhere = [t for t, k in schema.items() if t != table and key in k]
+                unused = table in MODEL_TABLES and key in MODEL_TABLES[table]
+                what = (f"key {table}.{key} is not used by {command}" if unused
+                        else f"unknown key {table}.{key} for {command}")
+                hint = f" (it belongs in [{elsewhere[0]}])" if elsewhere else ""
+                refuse(f"{what}{hint}; allowed in [{table}]: {', '.join(keys)}")
+            # a model key is checked by the model as it is built (its messages speak of
+            # parameters); a command's option as its flag would be
+            converted, problem = _convert(ctx, param, value, cast=table not in MODEL_TABLES)
+            if problem:
+                refuse(f"{table}.{key} = {value!r}{problem}")
+            src = ctx.get_parameter_source(param.name)
+            if src is None or src.name != "COMMANDLINE":  # a flag on the command line wins
+                kwargs[param.name] = converted
+                set_here.add(param.name)
 
 
-def _apply_command_table(path, command, table, own, kwargs, ctx):
-    """``[<command>]`` holds the command's own options by their flag names (``out``, ``step``,
-    ``profile``, ...), converted and checked as the flags are."""
-    by_key = {}
-    for pname, param in own.items():
-        by_key[pname] = pname
-        for opt in getattr(param, "opts", []):
-            by_key[opt.lstrip("-").replace("-", "_")] = pname
-    for key, value in table.items():
-        name = by_key.get(key.replace("-", "_"))
-        if name is None:
-            allowed = sorted({k for k, v in by_key.items() if k == v or k not in own})
-            raise click.BadParameter(f"{path}: unknown key {command}.{key}; allowed: "
-                                     f"{', '.join(allowed)}", param_hint="--config")
-        try:
-            converted = own[name].type_cast_value(ctx, value)
-        except click.BadParameter as exc:
-            raise click.BadParameter(f"{path}: {command}.{key} = {value!r}: {exc.message}",
-                                     param_hint="--config") from None  # fmt: skip
-        src = ctx.get_parameter_source(name)
-        if src is None or src.name != "COMMANDLINE":
-            kwargs[name] = converted
+_KIND = {"float": (int, float), "int": (int,), "string": (str,), "boolean": (bool,)}
+
+
+def _kind(param: click.Parameter) -> str:
+    """The TOML type a parameter's value must have: float, int, string or boolean."""
+    t = param.type
+    if getattr(param, "is_flag", False) or isinstance(t, click.types.BoolParamType):
+        return "boolean"
+    if isinstance(t, click.types.FloatParamType):
+        return "float"
+    if isinstance(t, click.types.IntParamType):
+        return "int"
+    return "string"
+
+
+def _convert(ctx, param, value, cast: bool = True):
+    """``(value, None)``: ``value`` from the file as the flag would give it, its TOML type
+    checked (no bool for a number, no string for a number) and then (with ``cast``) the flag's
+    own conversion and range; ``(None, what is wrong)`` when it cannot be."""
+    kind = _kind(param)
+    multiple = getattr(param, "multiple", False)
+    if multiple and not isinstance(value, list):
+        return None, f" must be a list of {kind}s"
+    for item in value if multiple else [value]:
+        if (isinstance(item, bool) and kind != "boolean") or not isinstance(item, _KIND[kind]):
+            return None, f" must be a {kind}"
+    try:
+        out = param.type_cast_value(ctx, value) if cast else value
+    except click.BadParameter as exc:
+        return None, f": {exc.message}"
+    return (float(out) if kind == "float" and out is not None else out), None
+
+
+class Required(click.Option):
+    """An option that must be set, on the command line or in the command's table of the
+    ``--config`` file: click does not require it while parsing, :func:`with_config` checks it
+    once the file is read."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.pop("required", None)
+        super().__init__(*args, **kwargs)
+        self.help = f"{self.help or ''}  [required]".strip()
+
+
+def with_config(f):
+    """Decorator: the command takes ``--config FILE.toml`` (the tables :func:`config_schema`
+    gives it; flags win) and receives its parameters with the file's values in."""
+
+    @click.option("--config", "config_file", type=click.Path(dir_okay=False), default=None,
+                  help="TOML file of the tables this command reads: [vehicle], [road], "
+                       "[numerics] where it has their flags, and one named after the command "
+                       "with its own options (docs/configuration.md); flags win")  # fmt: skip
+    @functools.wraps(f)
+    def wrapper(config_file=None, **kwargs):
+        settle(click.get_current_context(), config_file, kwargs)
+        return f(**kwargs)
+
+    return wrapper
+
+
+def settle(ctx: click.Context, config_file: str | None, kwargs: dict) -> dict:
+    """The parameters a command runs with: ``kwargs`` (click's, from the command line and the
+    defaults) with the config file's values in, and every :class:`Required` option present."""
+    kwargs.pop("config_file", None)
+    if config_file is not None:
+        with ctx:
+            apply_config(config_file, kwargs)
+    for p in ctx.command.params:
+        if isinstance(p, Required) and kwargs.get(p.name) is None:
+            raise click.MissingParameter(ctx=ctx, param=p)
+    return kwargs
+
+
+def resolve(name: str, args: list[str]) -> dict:
+    """What command ``name`` would run with for ``args`` (its flags and ``--config``), without
+    running it: the parameters by name, with ``vehicle``, ``road`` and ``numerics`` built where
+    the command takes the model, and only ``vehicle`` where it takes the vehicle flags."""
+    import importlib
+
+    from ridechaos.cli._registry import COMMANDS
+
+    module, attr, _ = COMMANDS[name]
+    cmd = getattr(importlib.import_module(module), attr)
+    ctx = cmd.make_context(name, list(args))
+    with ctx:
+        kwargs = settle(ctx, ctx.params.get("config_file"), dict(ctx.params))
+        if {"hump_height", "steps_per_period"} <= kwargs.keys():
+            kwargs["vehicle"], kwargs["road"], kwargs["numerics"] = take_model(kwargs)
+        elif "m_b" in kwargs:
+            kwargs["vehicle"] = take_vehicle(kwargs)
+    return kwargs
 
 
 def with_model(f):
@@ -241,12 +355,9 @@ def with_model(f):
     takes ``--config FILE.toml`` for them)."""
 
     @model_options
-    @click.option("--config", "config_file", type=click.Path(dir_okay=False), default=None,
-                  help="TOML file with [vehicle], [road], [numerics] tables; flags win")
+    @with_config
     @functools.wraps(f)
-    def wrapper(config_file=None, **kwargs):
-        if config_file is not None:
-            apply_config(config_file, kwargs)
+    def wrapper(**kwargs):
         vehicle, road, numerics = take_model(kwargs)
         return f(vehicle=vehicle, road=road, numerics=numerics, **kwargs)
 

@@ -12,7 +12,7 @@ import click
 from ridechaos.io._files import check_writable, write_text
 from ridechaos.units import kmh_to_ms
 
-from ._options import with_model
+from ._options import Required, with_model
 
 # names a branch can be continued in (mirrors ridechaos.analysis.CONTINUATION_PARAMETERS,
 # which loads the numerics; tests/test_orbits_cli.py checks the two agree)
@@ -34,7 +34,7 @@ def _speed(value, name="--speed"):
 
 
 @click.command()
-@click.option("--speed", type=float, required=True, help="constant speed [km/h]")
+@click.option("--speed", type=float, cls=Required, help="constant speed [km/h]")
 @click.option("--n", "n", type=click.IntRange(min=1), default=1, show_default=True,
               help="period of the orbit in excitation periods")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
@@ -70,10 +70,10 @@ def orbit(vehicle, road, numerics, speed, n, as_json):
 
 
 @click.command(name="continue")
-@click.option("--parameter", type=click.Choice(PARAMETERS), required=True,
+@click.option("--parameter", type=click.Choice(PARAMETERS), cls=Required,
               help="what to continue in (speed in km/h, the others in SI units)")
-@click.option("--from", "p_from", type=float, required=True, help="start value")
-@click.option("--to", "p_to", type=float, required=True, help="end value")
+@click.option("--from", "p_from", type=float, cls=Required, help="start value")
+@click.option("--to", "p_to", type=float, cls=Required, help="end value")
 @click.option("--speed", type=float, default=None,
               help="constant speed [km/h] when the parameter is not the speed")
 @click.option("--n", "n", type=click.IntRange(min=1), default=1, show_default=True,

@@ -11,7 +11,7 @@ import click
 
 from ridechaos.io._files import atomic_path, check_writable, write_text
 
-from ._options import apply_config, take_vehicle, vehicle_options
+from ._options import take_vehicle, vehicle_options, with_config
 from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 
 
@@ -48,10 +48,9 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 @click.option("--no-files", is_flag=True, help="write nothing; only print")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
 @vehicle_options
-@click.option("--config", "config_file", type=click.Path(dir_okay=False), default=None,
-              help="TOML file with a [vehicle] table (and a [plan] table); flags win")
+@with_config
 def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel, min_load,
-         allow_stops, time_weight, time_budget, ds, dv, no_compare, out, no_files, as_json, config_file,
+         allow_stops, time_weight, time_budget, ds, dv, no_compare, out, no_files, as_json,
          **vehicle_kw):  # fmt: skip
     """The speed profile to drive over a road: minimum travel time plus weighted discomfort,
     within the speed, acceleration and jerk limits, with the body's peak acceleration, the tyre
@@ -59,15 +58,8 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
     nonlinear simulation and checked by one continuous simulation of the whole pass."""
     from ridechaos.plan import NoAdmissiblePlan, PlanGrid, PlanLimits, plan_speed
 
-    kw = dict(vehicle_kw)
-    if config_file is not None:
-        kw.update(road_text=road_text, v_max=v_max, a_max=a_max, jerk_max=jerk_max,
-                  time_weight=time_weight, out=out)  # fmt: skip
-        apply_config(config_file, kw)
-        road_text, v_max, a_max = kw["road_text"], kw["v_max"], kw["a_max"]
-        jerk_max, time_weight, out = kw["jerk_max"], kw["time_weight"], kw["out"]
     try:
-        vehicle = take_vehicle(kw)
+        vehicle = take_vehicle(vehicle_kw)
         limits = PlanLimits(v_max, v_min, a_max, jerk_max, peak_accel, min_load, allow_stops)
         grid = PlanGrid(ds, dv)
     except ValueError as exc:

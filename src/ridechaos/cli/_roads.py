@@ -13,7 +13,7 @@ from ridechaos.io._files import atomic_path, check_writable, write_text
 
 from ._common import Progress, kmh_grid
 from ._common import clean_json as _clean
-from ._options import apply_config, vehicle_options
+from ._options import take_vehicle, vehicle_options, with_config
 
 ROAD_HELP = ("a preset (paper, uk-round-top, watts, uk-sinusoidal, flat-top-table, speed-cushion,"
              " rumble-strip), optionally with settings (uk-round-top:count=5,spacing=60); "
@@ -159,26 +159,14 @@ def _speed_list(speeds, v_from, v_to, step):
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 @vehicle_options
-@click.option("--config", "config_file", type=click.Path(dir_okay=False), default=None,
-              help="TOML file with a [vehicle] table (and a [ride] table); flags win")
+@with_config
 def ride(road_text, envelope, speeds, v_from, v_to, step, seat_offset, settle, record_rate, out,
-         no_files, as_json, quiet, config_file, **vehicle_kw):  # fmt: skip
+         no_files, as_json, quiet, **vehicle_kw):  # fmt: skip
     """Passes over a road at constant speeds: ISO 2631-1 comfort (a_w, VDV, MTVV, crest factor),
     road holding (dynamic load coefficient, smallest tyre load, time off the road), peak body
     acceleration and suspension travel, per speed, with figures."""
-    from ._options import take_vehicle
-
-    kw = dict(vehicle_kw)
-    if config_file is not None:
-        kw.update(road_text=road_text, envelope=envelope, speeds=speeds, v_from=v_from,
-                  v_to=v_to, step=step, seat_offset=seat_offset, settle=settle,
-                  record_rate=record_rate, out=out)  # fmt: skip
-        apply_config(config_file, kw)
-        road_text, envelope, speeds = kw["road_text"], kw["envelope"], kw["speeds"]
-        v_from, v_to, step, out = kw["v_from"], kw["v_to"], kw["step"], kw["out"]
-        seat_offset, settle, record_rate = kw["seat_offset"], kw["settle"], kw["record_rate"]
     try:
-        vehicle = take_vehicle(kw)
+        vehicle = take_vehicle(vehicle_kw)
     except ValueError as exc:
         raise click.UsageError(str(exc)) from None
     for name, value, ok in (("--settle", settle, settle >= 0), ("--record-rate", record_rate,
