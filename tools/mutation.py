@@ -41,7 +41,8 @@ DEFAULT_TESTS = [
     "tests/test_physics.py", "tests/test_classifier.py", "tests/test_model.py",
     "tests/test_documented.py", "tests/test_road_speed.py", "tests/test_integrate.py",
     "tests/test_comfort.py", "tests/test_analysis.py", "tests/test_orbits.py",
-    "tests/test_tangent.py", "tests/test_cli.py", "tests/test_cli_analysis.py", "tests/test_roads.py",
+    "tests/test_tangent.py", "tests/test_cli.py", "tests/test_cli_analysis.py",
+    "tests/test_cli_edges.py", "tests/test_config.py", "tests/test_roads.py",
     "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
 ]  # fmt: skip
 
@@ -173,7 +174,7 @@ MUTANTS = [
            "        return -_stop_table(p, j, over_r)", "rebound stop pushes instead of pulling"),
     Mutant("M38", "model", "model/_params.py", "m = PchipInterpolator(x, f).derivative()(x)",
            "m = np.gradient(f, x)", "stop table by central differences (overshoots, not monotone)"),
-    Mutant("M39", "cli", "cli/_options.py", "        if given or name == \"paper\":",
+    Mutant("M39", "cli", "cli/_options.py", "        if given(fld.name) or name == \"paper\":",
            "        if True:", "--vehicle preset overridden by the paper's flag defaults"),
     Mutant("M40", "integrate", "integrate/_path.py", "if act and _stop_crossed(p, y, r):",
            "if False and _stop_crossed(p, y, r):", "steps not split where a stop engages"),
@@ -273,6 +274,25 @@ MUTANTS = [
            "every vehicle runs the common path: other exponents, stops and active forces ignored"),
     Mutant("M28", "cli", "cli/_simulate.py", "        v = kmh_to_ms(speed)\n        # the arrays",
            "        v = speed\n        # the arrays", "simulate takes km/h for m/s"),
+    Mutant("M72", "cli", "reproduce/_speed.py",
+           'exponents=(e["lle"][:1], e["uncertainty"][:1]))', "exponents=None)",
+           "analyze reports and cites the short record's exponent beside an extended one"),
+    Mutant("M73", "cli", "cli/_common.py", "    if not count <= max_points:\n",
+           "    if False:\n", "a speed grid of any size is allocated before it is checked"),
+    Mutant("M74", "road", "road/_shapes.py",
+           "    if not (math.isfinite(spacing) and spacing > 0):  # one hump",
+           "    if False:  # one hump", "one hump accepts a negative or zero spacing"),
+    Mutant("M75", "cli", "cli/_options.py",
+           "                kwargs[param.name] = converted\n",
+           "                kwargs[param.name] = converted if table in MODEL_TABLES else "
+           "kwargs[param.name]\n",
+           "config: a command's own table is read and its values dropped (plan's v_min, ds)"),
+    Mutant("M76", "cli", "cli/_options.py",
+           '                refuse(f"{what}{hint}; allowed in [{table}]: {\', \'.join(keys)}")\n',
+           "                continue\n", "config: an unknown or misplaced key is ignored in silence"),
+    Mutant("M77", "cli", "cli/_options.py",
+           'if src is None or src.name != "COMMANDLINE":  # a flag',
+           "if True:  # a flag", "config: the file's value wins over a flag on the command line"),
 ]  # fmt: skip
 
 

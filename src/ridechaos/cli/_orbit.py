@@ -43,13 +43,15 @@ def orbit(vehicle, road, numerics, speed, n, as_json):
     """The period-n orbit at one speed by Newton on the stroboscopic map: its section point,
     Floquet multipliers and exponents, stability, and the events of one period."""
     from ridechaos.analysis import halfcar_orbit
+    from ridechaos.integrate import configuration
     from ridechaos.model import STATE_NAMES
 
     v = _speed(speed)
     orb = halfcar_orbit(v, vehicle, road, numerics, n)
     out = {"speed_kmh": speed, **orb.to_dict(), "events": orb.events,
            "saltations": orb.saltations, "steps_per_period": orb.steps_per_period,
-           "point": dict(zip(STATE_NAMES, orb.to_dict()["point"], strict=True))}  # fmt: skip
+           "point": dict(zip(STATE_NAMES, orb.to_dict()["point"], strict=True)),
+           "configuration": configuration(vehicle, road, numerics, None, n=n)}  # fmt: skip
     if not orb.converged:
         out["note"] = ("Newton did not converge: no period-n orbit near the state after the "
                        "warm-up run (try another --n, or a longer --transient)")

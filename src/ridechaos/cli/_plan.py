@@ -80,6 +80,7 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
     except NoAdmissiblePlan as exc:
         raise click.UsageError(str(exc)) from None
     summary = _summary(res, road)
+    summary["v_start_kmh"] = v_start
     if not no_compare:
         from ridechaos.plan._compare import best_constant, compare
 

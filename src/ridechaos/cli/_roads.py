@@ -190,7 +190,7 @@ def ride(road_text, envelope, speeds, v_from, v_to, step, seat_offset, settle, r
         bar.close()
     for r, v in zip(rows, kmh, strict=True):
         r["speed_kmh"] = v  # the grid's own decimal value
-    result = {"road": road_eff.name, "envelope": envelope, "speeds": rows,
+    result = {"road": road_eff.name, "envelope": envelope, "seat_offset_m": seat_offset, "speeds": rows,
               "configuration": json.loads(ds.attrs["configuration"])}  # fmt: skip
     if not no_files:
         from ridechaos.io import save_dataset
