@@ -49,10 +49,12 @@ def test_advice_for_the_papers_humps_is_35_to_100_kmh(capsys):
 
 @pytest.mark.slow
 def test_chaos_at_90mm_humps_near_the_wheel_hop(capsys):
-    """docs/comfort.md: at 29.5 km/h and 90 mm the exponent is 0.23 +- 0.06 1/s, the motion is
-    chaotic; within the paper's 15 mm humps the same speed is period-1."""
+    """docs/comfort.md: at 29.5 km/h and 90 mm the exponent is 0.143 +- 0.016 1/s (the record
+    extended to 19,200 periods; the 300-period record's 0.23 +- 0.06 is kept as lle_short), the
+    motion is chaotic; within the paper's 15 mm humps the same speed is period-1."""
     out = _json(["analyze", "--speed", "29.5", "--hump-height", "0.09", "--json"], capsys)
     assert out["class"] == "chaotic"
-    assert out["lle"] == pytest.approx(0.23, abs=0.06)
+    assert out["lle"] == pytest.approx(0.143, abs=0.02)
+    assert out["lle_short"]["lle"] == pytest.approx(0.23, abs=0.06)
     paper = _json(["analyze", "--speed", "29.5", "--json"], capsys)
     assert paper["class"] == "period-1" and paper["lle"] < 0

@@ -107,6 +107,60 @@ def _switch_fraction(system, t, y, h, g0, g1, k):
     return th
 
 
+def _surface_rate(system, t, y, k, n_sw):
+    """``d g_k / dt`` along the flow at ``(t, y)``."""
+    gy, gt = system.surface_gradient(t, y, k, n_sw)
+    return float(gy @ system.rhs(t, y) + gt)
+
+
+def _interior_max(system, t, y, h, k, n_sw):
+    """``(theta, g_k)`` at the largest value of surface ``k`` inside an RK4 step of length ``h``
+    from ``(t, y)``, where its rate goes from positive to negative (located by the Illinois
+    method on the rate along sub-steps of length ``theta h``); None when it does not. A
+    surface reached and left within one step is crossed twice with no change of sign at the
+    step's ends: without this, the split map would miss the impact, and would jump where a
+    step's end first reaches the surface (the grazing would move with the grid)."""
+    d0 = _surface_rate(system, t, y, k, n_sw)
+    y1 = _rk4_stages(system, t, y, h)[0]
+    d1 = _surface_rate(system, t + h, y1, k, n_sw)
+    if not (d0 > 0 > d1):
+        return None
+    lo, hi, f_lo, f_hi, side = 0.0, 1.0, d0, d1, 0
+    th = 0.5
+    for _ in range(80):
+        th = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not lo < th < hi:
+            th = 0.5 * (lo + hi)
+        f = _surface_rate(system, t + th * h, _rk4_stages(system, t, y, th * h)[0], k, n_sw)
+        if f == 0 or hi - lo < 1e-14:
+            break
+        if f > 0:
+            lo, f_lo = th, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = th, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+    return th, float(system.surfaces(t + th * h, _rk4_stages(system, t, y, th * h)[0])[k])
+
+
+def _may_reach(g0, gm, g1):
+    """Whether the parabola through ``g0``, ``gm``, ``g1`` (at 0, 1/2, 1) peaks inside the
+    step within its own variation of zero (a generous test: the exact one follows)."""
+    a = 2.0 * (g0 + g1) - 4.0 * gm
+    b = 4.0 * gm - 3.0 * g0 - g1
+    if a >= 0:
+        return False
+    s = -b / (2 * a)
+    if not 0.0 < s < 1.0:
+        return False
+    top = g0 + s * (b + a * s)
+    return top > -(abs(g0 - gm) + abs(g1 - gm))
+
+
 def _crossed(g0, g1, n_sw, entered):
     """Indices of the surfaces crossed between ``g0`` and ``g1``: a kink in either direction,
     an impact surface from negative to positive. ``entered``, ``(k, side)``: the sub-step
@@ -158,8 +212,23 @@ def _step_split(system, t, y, m, h, counts=None, max_splits=16):
                 # zero up to rounding on the surface just crossed: a value of the side entered
                 # keeps the root finder's bracket on the crossing back, not on this one
                 g0[entered[0]] = entered[1] * max(abs(g1[entered[0]]), 1e-300)
-            if hit.size:
-                ths = [_switch_fraction(system, tc, y, rest, g0, g1, j) for j in hit]
+            ths = [_switch_fraction(system, tc, y, rest, g0, g1, j) for j in hit]
+            near = [j for j in range(n_sw, g0.size)
+                    if j not in hit and g0[j] < 0 and g1[j] < 0]  # fmt: skip
+            if near:  # impact surfaces that the step may reach and leave: a parabola through
+                # the ends and the midpoint's cubic Hermite estimate says which to look into
+                mid = 0.5 * (y + y1) + rest / 8.0 * (st[0][2] - system.rhs(t_end, y1))
+                gm = system.surfaces(tc + 0.5 * rest, mid)
+                near = [j for j in near if _may_reach(g0[j], gm[j], g1[j])]
+            for j in near:  # an impact surface reached and left within the step
+                top = _interior_max(system, tc, y, rest, j, n_sw)
+                if top is not None and top[1] > 0:
+                    th_top = top[0]
+                    g_top = system.surfaces(tc + th_top * rest,
+                                            _rk4_stages(system, tc, y, th_top * rest)[0])  # fmt: skip
+                    hit = np.append(hit, j)
+                    ths.append(th_top * _switch_fraction(system, tc, y, th_top * rest, g0, g_top, j))
+            if len(ths):
                 k = int(hit[int(np.argmin(ths))])
                 theta = min(ths)
         if k is None:
@@ -473,7 +542,7 @@ def _correct(evaluate, x_pred, t, x_prev, ds, tol, max_iter, pscale):
 
 
 def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, events_of,
-              name, locate_tol, start_tangent=None):  # fmt: skip
+              name, locate_tol, start_tangent=None, impact_grazing=None):  # fmt: skip
     """Pseudo-arclength continuation from ``(y0, p0)`` towards ``p1``.
 
     The arclength is measured in scaled variables: the state over its largest component on
@@ -568,8 +637,135 @@ def _continue(evaluate, y0, p0, p1, *, ds0, ds_max, tol, max_iter, max_points, e
     for b in found:  # back to the caller's units
         b["parameter"] *= wp
         b["point"] = [float(v) for v in np.asarray(b["point"]) * wy]
+    if impact_grazing is not None:
+        _impact_grazings(br, found, impact_grazing, evaluate, locate_tol * wp * pscale)
     br.bifurcations = found
     return br
+
+
+def _impact_grazings(br, found, locate, evaluate, ptol):
+    """Grazings of impact surfaces, located from the side where the orbit does not impact.
+
+    There the orbit is an orbit of the field without the impact, and the grazing is where the
+    largest value of the surface's function along it reaches zero: a smooth function of the
+    parameter, found by regula falsi to ``ptol``. (On the impacting side the multipliers grow
+    without bound as the impact velocity goes to zero, so neither bisection on the branch nor
+    the continuation itself gets close: the continuation stalls just short of the grazing.)
+    Replaces the located point of a grazing found between two branch points, and adds the one
+    at the branch's end when the continuation stalls there."""
+    for b in found:
+        if b["kind"] != "grazing":
+            continue
+        i, j = b["between_points"]
+        got = locate(br.points[i], br.parameter[i], br.points[j], br.parameter[j],
+                     br.events[i], br.events[j], ptol)  # fmt: skip
+        if got is not None:
+            p, y, before, after = got
+            mu = sorted_multipliers(evaluate(y, p)[1])
+            b.update(parameter=float(p), point=[float(v) for v in y], located=True,
+                     events_before=before, events_after=after,
+                     multipliers=[[float(z.real), float(z.imag)] for z in mu])  # fmt: skip
+    k = len(br.parameter) - 1
+    if br.reached or k < 1 or not br.events:
+        return
+    ahead = br.parameter[k] + 4.0 * (br.parameter[k] - br.parameter[k - 1]) + np.sign(
+        br.parameter[k] - br.parameter[k - 1]) * 100 * ptol  # fmt: skip
+    got = locate(br.points[k], br.parameter[k], br.points[k], ahead, br.events[k], None, ptol)
+    if got is not None:
+        p, y, before, after = got
+        mu = sorted_multipliers(evaluate(y, p)[1])
+        found.append({"kind": "grazing", "parameter": float(p), "point": [float(v) for v in y],
+                      "multipliers": [[float(z.real), float(z.imag)] for z in mu],
+                      "between_points": [k, k], "located": True, "ends_branch": True,
+                      "events_before": before, "events_after": after})  # fmt: skip
+
+
+def _trajectory_max(system, virtual, y, period, steps, n, k):
+    """The largest value of surface ``k`` of ``system`` along the orbit of ``virtual`` from
+    ``y`` over ``n`` periods: the grid's largest, and inside the two steps beside it where
+    the rate changes sign (as the split map finds it, :func:`_interior_max`)."""
+    n_sw = system.n_switches(0.0, y)
+    h = period / steps
+    zs = [np.array(y, dtype=float)]
+    for i in range(n * steps):
+        zs.append(_step_split(virtual, i * h, zs[-1], None, h)[0])
+    g = [system.surfaces(i * h, z)[k] for i, z in enumerate(zs)]
+    i = int(np.argmax(g))
+    best = g[i]
+    for a in (i - 1, i):
+        if 0 <= a < n * steps:
+            top = _interior_max(system, a * h, zs[a], h, k, n_sw)
+            if top is not None:
+                best = max(best, top[1])
+    return float(best)
+
+
+def _ode_impact_grazing(family, period_of, steps, n):
+    """The locator :func:`_impact_grazings` uses for a generic family with impact surfaces."""
+
+    def locate(ya, pa, yb, pb, ev_a, ev_b, ptol):
+        ev_a, ev_b = tuple(ev_a), (None if ev_b is None else tuple(ev_b))
+        sys_a = family(pa)
+        n_sw = sys_a.n_switches(0.0, ya)
+        if ev_b is not None and any(ev_a[k] and not ev_b[k] for k in range(n_sw, len(ev_a))):
+            ya, pa, yb, pb, ev_a, ev_b = yb, pb, ya, pa, ev_b, ev_a  # start where it does not impact
+        cands = [k for k in range(n_sw, len(ev_a))
+                 if ev_a[k] == 0 and (ev_b is None or ev_b[k] > 0)]  # fmt: skip
+        if not cands:
+            return None
+
+        def virtual(p):
+            return replace(family(p), impacts=None, reset=None)
+
+        ev_v = _ode_evaluator(virtual, period_of, steps, n)
+
+        def clearance(p, y_guess):
+            y, _, _, ok, _, _ = newton(ev_v, y_guess, p, tol=1e-12)
+            if not ok:
+                return None, None
+            sys_p = family(p)
+            return y, max(_trajectory_max(sys_p, virtual(p), y, period_of(p), steps, n, k)
+                          for k in cands)  # fmt: skip
+
+        y_lo, g_lo = clearance(pa, ya)
+        if g_lo is None or g_lo >= 0:
+            return None
+        lo, hi = pa, pb
+        y_hi, g_hi = clearance(hi, ya)
+        for _ in range(6):  # the stalled end: look further until the orbit would impact
+            if g_hi is not None and g_hi > 0:
+                break
+            hi = pa + 2.0 * (hi - pa)
+            y_hi, g_hi = clearance(hi, y_lo)
+        if g_hi is None or g_hi <= 0:
+            return None
+        side = 0
+        p, y = lo, y_lo
+        for _ in range(100):
+            p = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+            y, g = clearance(p, y_lo)
+            if g is None:
+                return None
+            if g == 0 or abs(hi - lo) < ptol:
+                break
+            if g < 0:
+                lo, y_lo, g_lo = p, y, g
+                if side == -1:
+                    g_hi *= 0.5
+                side = -1
+            else:
+                hi, y_hi, g_hi = p, y, g
+                if side == 1:
+                    g_lo *= 0.5
+                side = 1
+            if abs(g) < 1e-14:
+                break
+        # the signature beyond: the non-impacting orbit continued past the grazing, with the
+        # impacts on (at the bracket's far end; on the near end it is the branch point's)
+        after = rk4_map_events(family(hi), y_hi, 0.0, period_of(hi), steps, n)
+        return p, y, ev_a, after
+
+    return locate
 
 
 def _locate(evaluate, kind, xa, xb, fa, fb, tol, max_iter, pscale, locate_tol):
@@ -708,7 +904,9 @@ def continue_orbit(family: Callable, y0, *, parameter: str = "p", start: float, 
     return _continue(ev, y0, float(start), float(stop), ds0=ds, ds_max=ds_max, tol=tol,
                      max_iter=max_iter, max_points=max_points,
                      events_of=_ode_events(family, period_of, steps, n, start), name=parameter,
-                     locate_tol=locate_tol)  # fmt: skip
+                     locate_tol=locate_tol,
+                     impact_grazing=(_ode_impact_grazing(family, period_of, steps, n)
+                                     if family(start).impacts is not None else None))  # fmt: skip
 
 
 def _ode_events(family, period_of, steps, n, p0):
