@@ -44,7 +44,7 @@ DEFAULT_TESTS = [
     "tests/test_tangent.py", "tests/test_cli.py", "tests/test_cli_analysis.py",
     "tests/test_cli_edges.py", "tests/test_config.py", "tests/test_roads.py",
     "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
-    "tests/test_explore_units.py",
+    "tests/test_explore_units.py", "tests/test_nonsmooth_orbits.py", "tests/test_normal_form.py",
 ]  # fmt: skip
 
 
@@ -310,6 +310,33 @@ MUTANTS = [
     Mutant("M77", "cli", "cli/_options.py",
            'if src is None or src.name != "COMMANDLINE":  # a flag',
            "if True:  # a flag", "config: the file's value wins over a flag on the command line"),
+    Mutant("M78", "orbits", "analysis/_orbits.py", "            m = m_fixed + np.outer(b, dhs)\n",
+           "            m = m_fixed\n",
+           "generic tangent: the crossing time's dependence on the state dropped (first-order "
+           "multipliers where a stage falls beyond a kink)"),
+    Mutant("M79", "orbits", "analysis/_orbits.py",
+           "                m = ry @ m + np.outer(rt, tau)\n", "                m = m + 0.0 * ry\n",
+           "impact: the tangent crosses the reset without its derivative"),
+    Mutant("M80", "orbits", "analysis/_normal_form.py", "        sign = 1.0\n",
+           "        sign = -1.0\n", "criticality: a period doubling's sign convention reversed"),
+    Mutant("M81", "orbits", "analysis/_normal_form.py",
+           "        d = np.exp(-1j * theta) / 2 * (t1 + t2 + t3)\n",
+           "        d = np.exp(-1j * theta) / 2 * (t1 + t2)\n",
+           "criticality: the torus coefficient loses its B(qbar, (e^2itheta - A)^-1 B(q, q)) term"),
+    Mutant("M82", "orbits", "analysis/_orbits.py", "            counts[k] += 1\n",
+           "            pass\n", "generic orbits: crossings never counted, no event signature"),
+    Mutant("M83", "orbits", "analysis/_orbits.py",
+           "            earlier = [j for j in _crossed(g0, gs, n_sw, entered) if j != k]\n",
+           "            earlier = []\n",
+           "split map: a surface crossed before the step's first located crossing is missed"),
+    Mutant("M84", "orbits", "analysis/_orbits.py",
+           "                near = [j for j in near if _may_reach(g0[j], gm[j], g1[j])]\n",
+           "                near = []\n",
+           "split map: an impact within one step (no sign change at its ends) is missed"),
+    Mutant("M85", "orbits", "analysis/_orbits.py",
+           "    tr4 = (np.trace(j4) if on_switch[1] is None\n",
+           "    tr4 = (np.trace(j4) if True\n",
+           "Liouville quadrature: a stage beyond a kink brings the far side's trace"),
 ]  # fmt: skip
 
 
