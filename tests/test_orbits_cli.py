@@ -41,6 +41,11 @@ def test_continue_writes_branch_bifurcations_and_figure(tmp_path, capsys):
     ds = load_dataset(out / "branch.nc")
     assert ds.sizes["point_index"] == summary["points"]
     assert json.loads((out / "bifurcations.json").read_text()) == summary["bifurcations"]
+    torus = next(b for b in summary["bifurcations"] if b["kind"] == "torus")
+    assert torus["criticality"] == "supercritical" and torus["coefficient"] < 0
+    assert main(["continue", "--parameter", "hump-height", "--from", "0.03", "--to", "0.05",
+                 "--speed", "29.5", "--out", str(out)]) == 0  # fmt: skip
+    assert "torus" in capsys.readouterr().out.split("supercritical")[0]
 
 
 @pytest.mark.parametrize("argv, words", [

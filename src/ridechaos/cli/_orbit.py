@@ -145,7 +145,9 @@ def continue_command(vehicle, road, numerics, parameter, p_from, p_to, speed, n,
     if not br.bifurcations:
         click.echo("no bifurcation on the branch")
     for b in br.bifurcations:
-        click.echo(f"  {b['kind']:15s} at {parameter} = {b['parameter_display']:.10g}")
+        crit = (f"  ({b['criticality']}, normal-form coefficient {b['coefficient']:.3g})"
+                if "criticality" in b else "")  # fmt: skip
+        click.echo(f"  {b['kind']:15s} at {parameter} = {b['parameter_display']:.10g}{crit}")
     for f in files:
         click.echo(f"wrote {f}")
     return 0
