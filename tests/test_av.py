@@ -221,3 +221,17 @@ def test_the_coarse_scan_finds_what_the_whole_grid_scan_finds():
             at, up = ride_rows(b, [r["speed_kmh"], r["speed_kmh"] + 0.5], car)
             assert broken(at, CrossingLimits()) == set()
             assert r["binding"]["name"] in broken(up, CrossingLimits())
+
+
+def test_the_binding_constraint_is_the_most_broken_one():
+    from ridechaos.av import failures
+
+    lim = CrossingLimits()
+    fig = {"status": "ok", "peak_body_acceleration_g": 0.55, "min_load_ratio_front": 0.3,
+           "min_load_ratio_rear": 0.2, "travel_share_front": 0.5, "travel_share_rear": 0.4,
+           "mtvv_seat": 1.6}  # fmt: skip
+    assert [f["name"] for f in failures(fig, lim)] == ["mtvv_seat", "peak_body_acceleration_g"]
+    fig.update(mtvv_seat=0.7, travel_share_rear=1.2)
+    assert [f["name"] for f in failures(fig, lim)] == ["travel_share_rear",
+                                                        "peak_body_acceleration_g"]
+    assert failures({**fig, "peak_body_acceleration_g": 0.1, "travel_share_rear": 0.9}, lim) == []

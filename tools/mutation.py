@@ -337,6 +337,21 @@ MUTANTS = [
            "    tr4 = (np.trace(j4) if on_switch[1] is None\n",
            "    tr4 = (np.trace(j4) if True\n",
            "Liouville quadrature: a stage beyond a kink brings the far side's trace"),
+    # -- av: bump crossing speeds --------------------------------------------------------------
+    Mutant("M90", "av", "av/_bumps.py", "    out.sort(key=lambda f: -f[\"excess\"])\n", "",
+           "binding constraint: the first one checked, not the most broken one"),
+    Mutant("M91", "av", "av/_autoware.py",
+           "w = np.clip((h - params.min_height) / (params.max_height - params.min_height), 0.0, 1.0)",
+           "w = (h - params.min_height) / (params.max_height - params.min_height)",
+           "Autoware's line not clamped outside its heights"),
+    Mutant("M92", "av", "av/_autoware.py", "res.x if res.fun <= best[0] else",
+           "res.x if False else", "Autoware fit: breakpoints never refined beyond the data's heights"),
+    Mutant("M93", "av", "av/_bumps.py", "        queue.append(coarse)\n",
+           "        queue.append(coarse[::-1])\n",
+           "crossing-speed scan from the lowest speed up: the top of the first admissible run, "
+           "not the highest admissible speed of a non-interval set"),
+    Mutant("M94", "av", "av/_bumps.py", "cap = min(cap, it[\"speed_limit_kmh\"])", "cap = cap",
+           "a bump's speed limit ignored"),
 ]  # fmt: skip
 
 
