@@ -45,6 +45,13 @@ COMMANDS = {
              "acceleration, the tyre loads and the bump stops kept in bounds, found by dynamic "
              "programming over the batched nonlinear simulation and checked by one continuous "
              "simulation of the whole pass."),
+    "bumps": ("ridechaos.cli._bumps", "bumps",
+              "A crossing speed for every speed bump of a Lanelet2 map (as Autoware writes "
+              "them): the fastest constant speed at which the nonlinear car holds the peak "
+              "acceleration, tyre load, stop and ISO 2631-1 comfort limits over the whole pass, "
+              "beside Autoware's and Apollo's speeds; writes the map with slow_down_speed tags, "
+              "Autoware's speed_bump.param.yaml fitted to the bumps, Apollo's flag, a CSV and a "
+              "figure."),
     "explore": ("ridechaos.cli._explore", "explore",
                 "The half car in the browser: the four panels live for any speed, a bifurcation "
                 "diagram to tap and zoom, Floquet multipliers, comfort, and downloads of the data "
