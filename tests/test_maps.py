@@ -158,9 +158,10 @@ def sample_map():
     """A straight lanelet with two bumps, a lanelet after it that shares a bump with it, and a
     curved lanelet with a long bump (a speed table)."""
     osm = Osm()
-    hump, hump_reg = osm.bump(rect(20.0, 24.0), height="0.075", shape="circular")
+    # the table's element comes first in the file, the hump first along the lanelet
     table, table_reg = osm.bump(rect(37.3, 40.2), closed_by="repeat", height="0.08",
                                 slow_down_speed="15")  # fmt: skip
+    hump, hump_reg = osm.bump(rect(20.0, 24.0), height="0.075", shape="circular")
     shared, shared_reg = osm.bump(rect(58.0, 61.5), height="0.05")
     curve, curve_reg = osm.bump(sector(10.0, 8.0), height="0.1", shape="flat-top")
     a = straight(osm, 0.0, 60.0, speed_limit="30", regs=(hump_reg, table_reg, shared_reg))
@@ -493,3 +494,10 @@ def test_chain_none_for_gap_branch_ring(tmp_path):
     ring = read_lanelet_map(osm.save(tmp_path / "ring.osm"))
     assert len(ring.lanelets) == 2 and ring.chain() is None
     assert ring.lanelets[half].length_m == pytest.approx(math.pi * R, rel=1e-4)
+    straight(osm, 100, 130)  # a ring and a lanelet apart: one start, but not one chain
+    assert read_lanelet_map(osm.save(tmp_path / "ring2.osm")).chain() is None
+    osm = Osm()
+    straight(osm, 0, 30)
+    straight(osm, 30, 30.3, step=0.3)
+    straight(osm, 30.3, 60)  # the first lanelet's end meets two starts: ambiguous
+    assert read_lanelet_map(osm.save(tmp_path / "ambiguous.osm")).chain() is None

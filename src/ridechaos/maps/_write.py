@@ -69,8 +69,6 @@ def write_with_speeds(src_path: str | os.PathLike, dst_path: str | os.PathLike,
         not a finite number > 0; the source is not well-formed XML.
     """
     src, dst = Path(src_path), Path(dst_path)
-    if src.resolve() == dst.resolve() or (dst.exists() and os.path.samefile(src, dst)):
-        raise MapError(dst, "", "refusing to overwrite the source map; write the copy elsewhere")
     try:
         raw = src.read_bytes()
         text = raw.decode("utf-8")
@@ -78,6 +76,8 @@ def write_with_speeds(src_path: str | os.PathLike, dst_path: str | os.PathLike,
         raise MapError(src, "", f"cannot read the file: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
         raise MapError(src, "", "is not UTF-8 text") from None
+    if dst.exists() and os.path.samefile(src, dst):  # any spelling of the path, or a hard link
+        raise MapError(dst, "", "refusing to overwrite the source map; write the copy elsewhere")
     try:
         root = ET.fromstring(raw)
     except ET.ParseError as exc:
