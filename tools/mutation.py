@@ -45,6 +45,7 @@ DEFAULT_TESTS = [
     "tests/test_cli_edges.py", "tests/test_config.py", "tests/test_roads.py",
     "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
     "tests/test_explore_units.py", "tests/test_nonsmooth_orbits.py", "tests/test_normal_form.py",
+    "tests/test_maps.py",
 ]  # fmt: skip
 
 
@@ -337,6 +338,22 @@ MUTANTS = [
            "    tr4 = (np.trace(j4) if on_switch[1] is None\n",
            "    tr4 = (np.trace(j4) if True\n",
            "Liouville quadrature: a stage beyond a kink brings the far side's trace"),
+    Mutant("M86", "maps", "maps/_geometry.py",
+           "            s0, s1 = s[i] + ta * seg, s[i] + tb * seg\n",
+           "            s0, s1 = s[i], s[i] + tb * seg\n",
+           "bump on a lanelet: the entry taken at the start of its centreline segment"),
+    Mutant("M87", "maps", "maps/_projection.py",
+           "- math.sin(p) * math.sin(q) * d[1] + math.cos(p) * d[2]",
+           "- math.sin(p) * math.sin(q) * d[1] + d[2]",
+           "lat/lon projection: north loses the cos(latitude) of its polar-axis term"),
+    Mutant("M88", "maps", "maps/_lanelet.py",
+           "        first = [k for k in range(len(ids)) if n_pred[k] == 0]\n",
+           "        first = [k for k in range(len(ids)) if k not in successor]\n",
+           "lanelet chain: started from the lanelet with no successor, not the one with no predecessor"),
+    Mutant("M89", "maps", "maps/_write.py",
+           "    if re.search(key, body):\n",
+           "    if False:\n",
+           "map with speeds: a second slow_down_speed tag added beside an existing one"),
 ]  # fmt: skip
 
 
