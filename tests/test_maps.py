@@ -501,3 +501,21 @@ def test_chain_none_for_gap_branch_ring(tmp_path):
     straight(osm, 30, 30.3, step=0.3)
     straight(osm, 30.3, 60)  # the first lanelet's end meets two starts: ambiguous
     assert read_lanelet_map(osm.save(tmp_path / "ambiguous.osm")).chain() is None
+
+
+def test_the_documented_example(tmp_path):
+    """docs/maps.md: its example map reads to the bump it states."""
+    from pathlib import Path
+
+    from ridechaos.maps import MapBump
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "maps.md").read_text()
+    xml = text.split("```xml\n", 1)[1].split("```", 1)[0]
+    path = tmp_path / "example.osm"
+    path.write_text(xml)
+    m = read_lanelet_map(path)
+    (b,) = m.bumps
+    assert dataclasses.replace(b, s_m=round(b.s_m, 9), length_m=round(b.length_m, 9)) == MapBump(
+        id="13", regulatory_element="14", lanelet="15", s_m=10.0, length_m=4.0, height_m=0.075,
+        shape="circular", slow_down_speed_kmh=None, speed_limit_kmh=30.0)  # fmt: skip
+    assert m.chain() == ["15"] and m.frame == "local"
