@@ -364,6 +364,40 @@ def test_lanelet_bound_missing_way_or_node(tmp_path):
                                               rf"map \(way {left} is used by lanelet {lane}\)")  # fmt: skip
 
 
+def test_lanelet_bounds_and_elements(tmp_path):
+    osm, _, reg, lane = _one_bump(height="0.07")
+    members = osm.relations[lane][0]
+    members.append(("way", members[0][1], "left"))
+    _refused(osm.save(tmp_path / "two.osm"), rf"lanelet {lane}: has 2 left bounds, not one")
+    members[:] = [m for m in members if m[2] != "left"]
+    _refused(osm.save(tmp_path / "none.osm"), rf"lanelet {lane}: has 0 left bounds, not one")
+    osm, _, reg, lane = _one_bump(height="0.07")
+    members = osm.relations[lane][0]
+    members[1] = ("relation", reg, "right")
+    _refused(osm.save(tmp_path / "kind.osm"), rf"lanelet {lane}: its right bound is relation {reg}, not")
+    osm, _, reg, lane = _one_bump(height="0.07")
+    osm.relations[lane][0].append(("relation", "777", "regulatory_element"))
+    _refused(osm.save(tmp_path / "reg.osm"), rf"lanelet {lane}: refers to regulatory element 777, which is")
+    osm, way, reg, lane = _one_bump(height="0.07")
+    osm.relations[reg][0][0] = ("way", "666", "refers")
+    _refused(osm.save(tmp_path / "refers.osm"), rf"regulatory element {reg} .*refers to way 666, which is "
+                                                r"not a way in the map")  # fmt: skip
+
+
+def test_map_mixing_frames(tmp_path):
+    osm, _, _, _ = _one_bump(height="0.07")
+    # node 3 loses its local_x, node 4 its lat/lon: no frame holds both
+    lines = osm.text().splitlines()
+    at3 = lines.index(next(s for s in lines if s.startswith('  <node id="3"')))
+    del lines[at3 + 1]  # its local_x tag
+    at4 = lines.index(next(s for s in lines if s.startswith('  <node id="4"')))
+    lines[at4] = '  <node id="4">'
+    path = tmp_path / "m.osm"
+    path.write_text("\n".join(lines))
+    _refused(path, r"node 4: has local_x/local_y but no lat/lon, while node 3 has no local_x/local_y: "
+                   r"the map mixes frames")  # fmt: skip
+
+
 def test_node_without_position(tmp_path):
     osm, _, _, _ = _one_bump(height="0.07")
     text = osm.text(frame="geo").replace('<node id="3" lat=', '<node id="3" latitude=')

@@ -202,18 +202,21 @@ def _lanelet(osm: _Osm, pos, lid: str) -> Lanelet:
     where = f"lanelet {lid}"
     bounds = {}
     for role in ("left", "right"):
-        ways = [ref for kind, ref, r in members if r == role]
+        ways = [(kind, ref) for kind, ref, r in members if r == role]
         if len(ways) != 1:
             raise MapError(osm.path, where, f"has {len(ways)} {role} bounds, not one")
+        if ways[0][0] != "way":
+            raise MapError(osm.path, where, f"its {role} bound is {ways[0][0]} {ways[0][1]}, not a way")
+        ways = [ways[0][1]]
         bounds[role] = ways[0]
         line = _polyline(osm, pos, ways[0], where)
         if len(line) < 2 or _geometry.arc_length(line)[-1] <= 0:
             raise MapError(osm.path, where, f"its {role} bound, way {ways[0]}, has no length")
         bounds[role + "_xy"] = line
     regs = []
-    for _kind, ref, role in members:
+    for kind, ref, role in members:
         if role == "regulatory_element":
-            if ref not in osm.relations:
+            if kind != "relation" or ref not in osm.relations:
                 raise MapError(osm.path, where, f"refers to regulatory element {ref}, which is not in "
                                                 f"the map")  # fmt: skip
             regs.append(ref)
