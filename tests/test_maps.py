@@ -24,7 +24,7 @@ TOKYO = (35.6812, 139.7671)
 
 def _to_geodetic(east, north, origin):
     """lat/lon of the point ``(east, north)`` of the tangent plane at ``origin``: the plane
-    point in Earth-centred coordinates, then Bowring-free fixed-point iteration for latitude."""
+    point in Earth-centred coordinates, then a fixed-point iteration for the latitude."""
     p0, q0 = np.radians(origin)
     n0 = A / math.sqrt(1 - E2 * math.sin(p0) ** 2)
     c0 = np.array([n0 * math.cos(p0) * math.cos(q0), n0 * math.cos(p0) * math.sin(q0),
