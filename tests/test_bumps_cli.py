@@ -75,16 +75,18 @@ def test_bumps_speeds_files_and_the_map_written_back(tmp_path, capsys):
     assert [r["shape"] for r in rows] == ["trapezoid", "circular"]  # the tag, else --shape
     for r in rows:
         assert r["speed_kmh"] is not None and r["speed_kmh"] <= 40
-        assert r["autoware_kmh"] == pytest.approx(10.0 if r["height_m"] == 0.05 else 9.5)
+        # Autoware's line at its defaults: 2.78 m/s at 0.05 m down to 1.39 m/s at 0.30 m
+        line = 3.6 * (2.78 - (r["height_m"] - 0.05) / 0.25 * (2.78 - 1.39))
+        assert r["autoware_kmh"] == pytest.approx(line, rel=1e-9)
         assert r["apollo_kmh"] == pytest.approx(16.09344)
     short = rows[0]
-    rc, cap = _run(["ride", "--road", f"humps:shape=trapezoid,height=0.05,length=0.5,count=1",
+    rc, cap = _run(["ride", "--road", "humps:shape=trapezoid,height=0.05,length=0.5",
                     "--speeds", f"{short['speed_kmh']:g}", "--vehicle", "passenger-car", "--json",
                     "--no-files"], capsys)  # fmt: skip
     assert rc == 0, cap.err
     ride = json.loads(cap.out)["speeds"][0]
     for key, value in short["figures"].items():
-        if isinstance(value, float):
+        if isinstance(value, float) and key != "record_s":  # the recorded span: within a sample
             assert ride[key] == pytest.approx(value, rel=1e-6, abs=1e-9), key
     assert ride["peak_body_acceleration_g"] <= 0.5 and ride["mtvv_seat"] <= 0.8
     assert ride["min_load_ratio_front"] > 0 and ride["min_load_ratio_rear"] > 0

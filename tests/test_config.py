@@ -23,9 +23,11 @@ from ridechaos.model._presets import vehicle_preset
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMANDS = ("simulate", "sweep", "analyze", "reproduce", "advise", "map", "orbit", "continue",
-            "ride", "plan", "basins")  # fmt: skip
+            "ride", "plan", "basins", "bumps")  # fmt: skip
+NO_ROAD = ("bumps",)  # its road is the map's
 # what a command needs besides the file to run at all (its required options)
 NEEDS = {"analyze": ["--speed", "50"], "orbit": ["--speed", "50"], "basins": ["--speed", "50"],
+         "bumps": ["town.osm"],
          "continue": ["--parameter", "speed", "--from", "40", "--to", "50"]}  # fmt: skip
 
 # a non-default value for every model key (valid physics: the runs below use them)
@@ -134,7 +136,8 @@ def test_every_key_of_every_table_reaches_the_run(name, tmp_path):
         assert set(values) == set(keys) - ({"road"} if name not in ("plan", "ride") else set())
         cfg = _write(tmp_path, {table: values})
         # the command's own table sets its required options too (a flag would win over it)
-        got = resolve(name, [*(NEEDS.get(name, []) if table != name else []), "--config", cfg])
+        got = resolve(name, [*(NEEDS.get(name, []) if table != name or name in NO_ROAD else []),
+                             "--config", cfg])  # (a positional argument is not in a table)
         for key, value in values.items():
             param = keys[key]
             if table == "vehicle" and key == "preset":
@@ -152,7 +155,7 @@ def test_every_key_of_every_table_reaches_the_run(name, tmp_path):
             else:
                 want = tuple(value) if param.multiple else value
                 assert got[param.name] == want, key
-    if name not in ("plan", "ride"):  # road.road: a periodic road of any shape
+    if name not in ("plan", "ride", *NO_ROAD):  # road.road: a periodic road of any shape
         cfg = _write(tmp_path, {"road": {"road": "uk-round-top:spacing=40"}})
         road = resolve(name, [*NEEDS.get(name, []), "--config", cfg])["road"]
         assert road.period == 40.0 and road.h == pytest.approx(0.075)
@@ -161,19 +164,22 @@ def test_every_key_of_every_table_reaches_the_run(name, tmp_path):
 @pytest.mark.parametrize("name", COMMANDS)
 def test_unknown_and_misplaced_keys_and_tables_are_refused(name, tmp_path, capsys):
     own_key = next(iter(config_schema(_command(name), name)[name]))
-    model = name not in ("plan", "ride")
+    model = name not in ("plan", "ride", *NO_ROAD)
     cases = [
         ({name: {"bogus": 1}}, f"unknown key {name}.bogus", f"allowed in [{name}]: {own_key}"),
         ({"vehicle": {"mass": 1.0}}, "unknown key vehicle.mass", "allowed in [vehicle]: m_b"),
-        ({"tyres": {"k": 1}}, "unknown section [tyres]", "allowed: [vehicle], [road]"),
+        ({"tyres": {"k": 1}}, "unknown section [tyres]",
+         f"allowed: [vehicle], [{name}]" if name in NO_ROAD else "allowed: [vehicle], [road]"),
         ({"simulate" if name != "simulate" else "sweep": {"out": "x"}}, "is read by 'ridechaos",
          f"not by {name}"),
     ]  # fmt: skip
+    if name in NO_ROAD:
+        cases += [({"road": {"h": 0.05}}, "unknown section [road] for bumps", "allowed: [vehicle]")]
     if model:  # a key of one table in another
         cases += [({"road": {"transient": 2.0}}, "unknown key road.transient",
                    "it belongs in [numerics]"),
                   ({name: {"m_b": 1000.0}}, f"unknown key {name}.m_b", "belongs in [vehicle]")]
-    else:  # model keys and tables the command does not use
+    elif name not in NO_ROAD:  # model keys and tables the command does not use
         cases += [({"road": {"h": 0.02}}, f"key road.h is not used by {name}",
                    "allowed in [road]: road"),
                   ({"numerics": {"periods": 10}}, f"unknown section [numerics] for {name}",

@@ -234,7 +234,8 @@ def apply_config(path: str, kwargs: dict) -> None:
             from ridechaos.cli._registry import COMMANDS
 
             what = (f"section [{table}] is read by 'ridechaos {table}', not by {command}"
-                    if table in COMMANDS else f"unknown section [{table}] for {command}")
+                    if table in COMMANDS and table not in MODEL_TABLES
+                    else f"unknown section [{table}] for {command}")
             refuse(f"{what}; allowed: {', '.join(f'[{t}]' for t in schema)}")
         keys = schema[table]
         for key, value in values.items():
