@@ -8,7 +8,8 @@ by a ``regulatory_element`` relation of subtype ``speed_bump`` that its lanelet 
 
 Nodes carry both ``local_x``/``local_y`` (metres, Autoware's local frame) and ``lat``/``lon``
 (a local tangent plane about 35.68 N, 139.77 E). Bump heights are drawn from 0.03-0.12 m, their
-lengths from 0.3-6 m, their shapes from the road library's hump shapes, a quarter of them tagged
+lengths from 0.3-6 m, their shapes from the road library's hump shapes (trapezoids below
+1.5 m, flat tops from 4 m), a quarter of them tagged
 with ``slow_down_speed``; lanelets are 50 m long with a ``speed_limit`` of 30-50 km/h. The map
 is reproducible from its seed.
 """
@@ -23,7 +24,7 @@ from xml.sax.saxutils import quoteattr
 LAT0, LON0 = 35.68, 139.77
 R_EARTH = 6378137.0
 LANE_WIDTH = 3.5
-SHAPES = ("circular", "cosine", "parabolic", "flat-top", "trapezoid")
+SHAPES = ("trapezoid", "circular", "cosine", "parabolic", "flat-top")
 
 
 def _latlon(x: float, y: float) -> tuple[float, float]:
@@ -104,8 +105,10 @@ def build(length: float, n_bumps: int, seed: int = 0, lanelet_length: float = 50
             nx, ny = -math.sin(th), math.cos(th)
             half = side * (LANE_WIDTH / 2 + 0.2)
             corners.append(node(x + nx * half, y + ny * half))
-        tags = {"type": "speed_bump", "area": "yes", "height": f"{height}",
-                "shape": rng.choice(SHAPES)}  # fmt: skip
+        # short bumps are speed bumps (trapezoids), long ones humps; tables only from 4 m
+        shape = ("trapezoid" if blen < 1.5 else
+                 rng.choice(SHAPES[1:] if blen >= 4.0 else SHAPES[1:4]))  # fmt: skip
+        tags = {"type": "speed_bump", "area": "yes", "height": f"{height}", "shape": shape}
         if rng.random() < 0.25:
             tags["slow_down_speed"] = str(rng.choice((10, 15, 20)))
         bump = way([*corners, corners[0]], tags)

@@ -55,13 +55,19 @@ def plot_crossing_speeds(results, autoware=None, title: str | None = None):
     aw = AutowareParams() if autoware is None else autoware
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
     groups = {}
-    for r in results:
-        groups.setdefault((r["shape"], r["length_m"]), []).append(r)
+    for r in results:  # lengths measured on a map carry its geometry's rounding: to 0.1 m
+        groups.setdefault((r["shape"], round(r["length_m"], 1)), []).append(r)
     for (shape, length), rs in sorted(groups.items()):
         rs = sorted(rs, key=lambda r: r["height_m"])
         h = np.array([1e3 * r["height_m"] for r in rs])
         v = np.array([np.nan if r["speed_kmh"] is None else r["speed_kmh"] for r in rs])
         ax.plot(h, v, "o-", ms=3.5, label=f"{shape}, {length:g} m")
+        none = [1e3 * r["height_m"] for r in rs if r["speed_kmh"] is None]
+        if none:  # no admissible speed: marked on the axis
+            ax.plot(none, [0.0] * len(none), "x", ms=7, color=ax.lines[-1].get_color(),
+                    clip_on=False)  # fmt: skip
+    if any(r["speed_kmh"] is None for r in results):
+        ax.plot([], [], "x", color="0.3", label="no admissible speed")
     hs = [r["height_m"] for r in results] or [0.05]
     hh = np.linspace(0.0, max(0.32, 1.05 * max(hs)), 200)
     ax.plot(1e3 * hh, autoware_speed(hh, aw), "k--", lw=1.5, label="Autoware (height only)")
