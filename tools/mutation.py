@@ -369,6 +369,9 @@ MUTANTS = [
            "    if re.search(key, body):\n",
            "    if False:\n",
            "map with speeds: a second slow_down_speed tag added beside an existing one"),
+    Mutant("M104", "maps", "maps/_route.py",
+           '"route_s_m": float(s0[k] + b.s_m)', '"route_s_m": float(b.s_m)',
+           "route: a bump placed by its lanelet's coordinate, not the route's"),
 ]  # fmt: skip
 
 

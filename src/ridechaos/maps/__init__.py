@@ -13,6 +13,8 @@ __getattr__, __dir__, __all__ = lazy(__name__, {
     "LaneletMap": "ridechaos.maps._lanelet",
     "MapBump": "ridechaos.maps._lanelet",
     "MapError": "ridechaos.maps._lanelet",
+    "Route": "ridechaos.maps._route",
+    "route": "ridechaos.maps._route",
     "read_lanelet_map": "ridechaos.maps._lanelet",
     "write_with_speeds": "ridechaos.maps._write",
 })  # fmt: skip
