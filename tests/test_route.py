@@ -58,3 +58,20 @@ def test_route_refusals(tmp_path):
         route(m, ids)
     with pytest.raises(MapError, match="is not in the map"):
         route(m, ["999999"])
+
+
+def test_trajectory_along_the_route(tmp_path):
+    from ridechaos.maps import TRAJECTORY_FIELDS, trajectory, write_trajectory_csv
+
+    r = route(read_lanelet_map(_two_lanelets(tmp_path / "r.osm")))
+    t = np.linspace(0.0, 10.0, 1001)
+    v = 5.0 + 0.5 * t  # m/s, a = 0.5 m/s^2: s = 5 t + t^2 / 4
+    tr = trajectory(r, t, v)
+    np.testing.assert_allclose(tr["s_m"], 5 * t + t**2 / 4, atol=1e-9)
+    np.testing.assert_allclose(tr["acceleration_mps2"], 0.5, atol=1e-9)
+    np.testing.assert_allclose(tr["x_m"], np.minimum(tr["s_m"], 160.0), atol=1e-9)
+    path = write_trajectory_csv(tmp_path / "trajectory.csv", tr)
+    rows = path.read_text().splitlines()
+    assert rows[0].split(",") == list(TRAJECTORY_FIELDS) and len(rows) == 1002
+    back = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(back[:, 5], v)  # exact: shortest round-trip floats

@@ -15,6 +15,9 @@ __getattr__, __dir__, __all__ = lazy(__name__, {
     "MapError": "ridechaos.maps._lanelet",
     "Route": "ridechaos.maps._route",
     "route": "ridechaos.maps._route",
+    "trajectory": "ridechaos.maps._trajectory",
+    "write_trajectory_csv": "ridechaos.maps._trajectory",
+    "TRAJECTORY_FIELDS": "ridechaos.maps._trajectory",
     "read_lanelet_map": "ridechaos.maps._lanelet",
     "write_with_speeds": "ridechaos.maps._write",
 })  # fmt: skip
