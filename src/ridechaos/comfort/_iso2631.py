@@ -4,6 +4,11 @@ The weightings are the products of the standard's Annex A transfer functions (al
 Table 3.1 there): band limiting (a 2nd-order Butterworth high pass at ``f1`` and low pass at
 ``f2``), the acceleration-velocity transition ``(1 + s/w3) / (1 + s/(Q4 w4) + (s/w4)^2)`` and
 the upward step ``(1 + s/(Q5 w5) + (s/w5)^2) / (1 + s/(Q6 w6) + (s/w6)^2) (w5/w6)^2``.
+
+``Wf`` is the standard's weighting for motion sickness (clause 9, vertical): band limits 0.08 and
+0.63 Hz, no acceleration-velocity numerator (``f3`` infinite), a resonance at 0.25 Hz (Q 0.86)
+and the upward step from 0.0625 to 0.1 Hz (Q 0.80), Table A.2. Its factors at the one-third
+octave frequencies 0.02-4 Hz are in the standard's Table 3; the tests check them.
 """
 
 from __future__ import annotations
@@ -15,7 +20,11 @@ WEIGHTINGS = {
     "Wk": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91),  # vertical, seated/standing
     "Wd": (0.4, 100.0, 2.0, 2.0, 0.63, np.inf, 1.0, np.inf, 1.0),  # horizontal
     "We": (0.4, 100.0, 1.0, 1.0, 0.63, np.inf, 1.0, np.inf, 1.0),  # rotational
+    "Wf": (0.08, 0.63, np.inf, 0.25, 0.86, 0.0625, 0.80, 0.1, 0.80),  # motion sickness
 }
+
+# the response of Wf (band-limited at 0.08 Hz) has died away after this many seconds
+MSDV_PAD_S = 60.0
 
 # ISO 2631-1, clause 8.2 / Annex C: comfort reactions to the total vibration value (m/s^2)
 COMFORT_BANDS = (
@@ -109,3 +118,23 @@ def vibration_measures(a, fs: float, name: str = "Wk", pad: bool = False) -> dic
     ratio = dose / (a_w * duration**0.25) if a_w > 0 else 0.0
     return {"a_w": a_w, "peak": peak, "crest_factor": crest, "vdv": dose, "vdv_ratio": ratio,
             "mtvv": mtvv(aw, fs), "use_vdv": bool(crest > 9.0 or ratio > 1.75)}  # fmt: skip
+
+
+def msdv(a, fs: float, pad: bool = False) -> float:
+    """Motion sickness dose value ``MSDV = (integral a_wf(t)^2 dt)^(1/2)`` (m/s^1.5), ISO 2631-1
+    clause 9.2.2, of the acceleration ``a`` (m/s^2, sampled at ``fs`` Hz) weighted by ``Wf``.
+
+    Without ``pad`` the record is taken as periodic (as :func:`weighted_signal`): a sinusoid of
+    amplitude ``A`` over ``T`` s (a whole number of periods) gives ``|W_f(f)| A sqrt(T / 2)``.
+    With ``pad`` (a record that starts and ends at rest) zeros are appended, as many as the
+    record holds and at least :data:`MSDV_PAD_S` s, and the weighted signal's energy is counted
+    over the whole padded length: what the 0.08-0.63 Hz band-pass rings on after the record
+    ends is part of the dose."""
+    a = np.asarray(a, dtype=float)
+    if not pad:
+        aw = weighted_signal(a, fs, "Wf")
+    else:
+        n = a.size + max(a.size, int(np.ceil(MSDV_PAD_S * fs)))
+        f = np.fft.rfftfreq(n, d=1.0 / fs)
+        aw = np.fft.irfft(np.fft.rfft(a, n=n) * weighting(f, "Wf"), n=n)
+    return float(np.sqrt(np.sum(aw * aw) / fs))
