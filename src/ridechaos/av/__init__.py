@@ -29,3 +29,22 @@ __all__ = ["BumpSpec", "CrossingLimits", "crossing_speeds", "admissible_speeds",
            "AutowareParams", "autoware_speed", "fit_autoware", "speed_bump_param_yaml",
            "write_speed_bump_param_yaml", "APOLLO_SPEED_BUMP_LIMIT", "apollo_speed",
            "apollo_flag_line", "bump_rows", "write_bumps_csv", "plot_crossing_speeds"]  # fmt: skip
+from ridechaos.av._compare import (
+    APOLLO,
+    AUTOWARE,
+    STACKS,
+    KnownBump,
+    Stack,
+    StackLimits,
+    compare_stacks,
+    fore_aft_seat,
+    road_bumps,
+    sickness_doses,
+    stack_plan,
+    stack_profile,
+    stack_speed,
+)
+
+__all__ += ["stack_profile", "stack_plan", "compare_stacks", "sickness_doses", "road_bumps",
+            "stack_speed", "fore_aft_seat", "KnownBump", "Stack", "StackLimits", "STACKS",
+            "AUTOWARE", "APOLLO"]  # fmt: skip
