@@ -62,9 +62,9 @@ def test_msdv_of_a_sinusoid_is_weight_times_amplitude_times_root_half_duration()
 
 
 def test_msdv_padded_counts_the_response_after_the_record():
-    # a burst of 0.2 Hz in a quiet record: the padded dose is the periodic one of the burst, to
+    # a burst of 0.5 Hz in a quiet record: the padded dose is the periodic one of the burst, to
     # the little that leaks outside the burst's band
-    fs, f0, amp = 20.0, 0.2, 1.0
+    fs, f0, amp = 20.0, 0.5, 1.0
     t = np.arange(int(50 / f0 * fs)) / fs
     a = amp * np.sin(2 * np.pi * f0 * t)
     periodic = msdv(a, fs)

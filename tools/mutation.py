@@ -369,6 +369,19 @@ MUTANTS = [
            "    if re.search(key, body):\n",
            "    if False:\n",
            "map with speeds: a second slow_down_speed tag added beside an existing one"),
+    # -- av: the stacks' bump rules, and the motion sickness dose ----------------------------
+    Mutant("M100", "comfort", "comfort/_iso2631.py",
+           '"Wf": (0.08, 0.63, np.inf, 0.25, 0.86,', '"Wf": (0.08, 0.63, np.inf, 0.5, 0.86,',
+           "Wf: the acceleration-velocity transition at 0.5 Hz, not 0.25 Hz"),
+    Mutant("M101", "av", "av/_compare.py", "        z0 = b.start - st.margin_before\n",
+           "        z0 = b.start\n", "stack zones: the margin before the bump dropped"),
+    Mutant("M102", "av", "av/_compare.py", "    half = 0.5 * (1.0 / j1 + 1.0 / j2)\n",
+           "    j1 = j2 = 1e6\n    half = 0.5 * (1.0 / j1 + 1.0 / j2)\n",
+           "stack profile: the jerk limit ignored in the S-curve (acceleration steps)"),
+    Mutant("M103", "comfort", "comfort/_iso2631.py",
+           "aw = np.fft.irfft(np.fft.rfft(a, n=n) * weighting(f, \"Wf\"), n=n)",
+           "aw = np.fft.irfft(np.fft.rfft(a, n=n), n=n)",
+           "MSDV of a padded record without the Wf weighting"),
 ]  # fmt: skip
 
 
