@@ -22,10 +22,9 @@ from ridechaos.comfort._iso2631 import msdv, weighting
 from ridechaos.units import kmh_to_ms
 
 # ISO 2631-1:1997 Table 3, the Wf column (motion sickness): weighting factors x 1000 at the
-# one-third-octave frequencies 0.02-4 Hz (band numbers -17 to 6). Transcribed from the
-# standard's table as given in a public MATLAB script that compares approximations of Wf with it
-# (found by a code search); the standard's own parameters (Table A.2) reproduce every entry to
-# half a unit of its last digit.
+# one-third-octave frequencies 0.02-4 Hz (band numbers -17 to 6), the standard's table as
+# reproduced in a public MATLAB script that compares approximations of Wf with it; the
+# standard's own parameters (Table A.2) reproduce every entry to half a unit of its last digit.
 TABLE3_WF = {0.02: 24.2, 0.025: 37.7, 0.0315: 59.7, 0.04: 97.1, 0.05: 157, 0.063: 267,
              0.08: 461, 0.1: 695, 0.125: 895, 0.16: 1006, 0.2: 992, 0.25: 854, 0.315: 619,
              0.4: 384, 0.5: 224, 0.63: 116, 0.8: 53.0, 1.0: 23.5, 1.25: 9.98, 1.6: 3.77,
