@@ -4,6 +4,7 @@ from ridechaos.comfort._iso2631 import (
     COMFORT_BANDS,
     WEIGHTINGS,
     comfort_band,
+    msdv,
     rms,
     vdv,
     vibration_measures,
@@ -12,6 +13,6 @@ from ridechaos.comfort._iso2631 import (
 )
 from ridechaos.comfort._ride import AdviceLimits, advise_speeds, ride_measures, steady_state
 
-__all__ = ["WEIGHTINGS", "COMFORT_BANDS", "weighting", "weighted_signal", "rms", "vdv",
+__all__ = ["WEIGHTINGS", "COMFORT_BANDS", "weighting", "weighted_signal", "rms", "vdv", "msdv",
            "vibration_measures", "comfort_band", "AdviceLimits", "ride_measures",
            "advise_speeds", "steady_state"]  # fmt: skip
