@@ -19,7 +19,7 @@ LIMITS = PlanLimits(v_max_kmh=50.0)
 @pytest.fixture(scope="module")
 def watts_plan():
     road = R.preset("watts", count=2, spacing=60, run_in=100)
-    return road, plan_speed(road, CAR, LIMITS, v_start_kmh=50.0)
+    return road, plan_speed(road, CAR, LIMITS, v_start_kmh=50.0, refine=False)
 
 
 def test_a_flat_road_is_driven_at_the_limit_everywhere():
@@ -38,8 +38,8 @@ def test_every_constraint_holds_at_every_sample_of_the_final_pass(watts_plan):
     assert np.min(tr["load_ratio"]) > LIMITS.min_load_ratio
     t, v = res["t"], res["v"]
     a = np.gradient(v, t)
-    assert np.max(np.abs(a)) <= LIMITS.a_max * 1.001
-    assert np.max(np.abs(np.gradient(a, t))) <= LIMITS.jerk_max * 1.01
+    assert np.max(np.abs(a)) <= LIMITS.a_max * (1 + 1e-6)
+    assert np.max(np.abs(np.gradient(a, t))) <= LIMITS.jerk_max * (1 + 1e-6)
     assert np.max(rc.ms_to_kmh(v)) <= LIMITS.v_max_kmh + 1e-9
     assert fin["stop_contact_s_front"] == fin["stop_contact_s_rear"] == 0.0
 
@@ -79,7 +79,7 @@ def test_a_heavier_time_weight_never_lengthens_the_trip():
 
 def test_refining_the_grid_moves_time_and_comfort_by_less_than_3_percent(watts_plan):
     road, res = watts_plan
-    fine = plan_speed(road, CAR, LIMITS, PlanGrid(1.25, 0.625), v_start_kmh=50.0)
+    fine = plan_speed(road, CAR, LIMITS, PlanGrid(1.25, 0.625), v_start_kmh=50.0, refine=False)
     a, b = res["final"], fine["final"]
     assert abs(b["time_s"] / a["time_s"] - 1) < 0.03
     assert abs(b["vdv_seat"] / a["vdv_seat"] - 1) < 0.03
@@ -119,11 +119,14 @@ def test_plan_command_writes_the_profile_and_the_comparison(tmp_path):
     assert names[0] == "planned" and any("limit" in n for n in names)
     header = (out / "plan.csv").read_text().splitlines()[0]
     assert header == "s_m,v_kmh,t_s,a_x"
-    # the speed table feeds simulate --profile table
-    sim = subprocess.run([sys.executable, "-m", "ridechaos", "simulate", "--profile", "table",
-                          "--table", str(out / "speed_table.csv"), "--no-files", "--json"],
-                         capture_output=True, text=True, check=True)  # fmt: skip
-    assert json.loads(sim.stdout)["status"] == "ok"
+    # the speed table is judged over the same road by plan --evaluate: the plan's own J
+    ev = subprocess.run([sys.executable, "-m", "ridechaos", "plan", "--vehicle", "passenger-car",
+                         "--road", "watts:count=1,run_in=80", "--evaluate",
+                         str(out / "speed_table.csv"), "--json"],
+                        capture_output=True, text=True, check=True)  # fmt: skip
+    got = json.loads(ev.stdout)
+    assert got["cost_J"] == pytest.approx(obj["final"]["cost_J"], rel=1e-9)
+    assert got["all_constraints_hold"]
 
 
 def test_a_time_budget_raises_the_weight_just_enough():

@@ -41,6 +41,14 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
               help="arrive within this many seconds: the time weight is raised as far as needed")
 @click.option("--ds", type=float, default=2.5, show_default=True, help="stretch length [m]")
 @click.option("--dv", type=float, default=1.25, show_default=True, help="speed step [km/h]")
+@click.option("--evaluate", "evaluate", type=click.Path(exists=True, dir_okay=False), default=None,
+              help="judge a given speed table (CSV with t_s,v_kmh columns, e.g. speed_table.csv) "
+                   "over --road under the limits: J, the figures, every constraint; plans nothing")
+@click.option("--no-refine", is_flag=True,
+              help="keep the grid plan: skip its refinement on the real pass")
+@click.option("--refine-sweeps", type=click.IntRange(1, 20), default=3, show_default=True,
+              help="most sweeps of the refinement over the hump zones (each ends early when "
+                   "it gains less than 1e-6 of J)")
 @click.option("--no-compare", is_flag=True,
               help="skip the comparison with constant speeds and the braking recipe")
 @click.option("--out", type=click.Path(file_okay=False), default="ridechaos-out/plan",
@@ -50,8 +58,8 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 @vehicle_options
 @with_config
 def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel, min_load,
-         allow_stops, time_weight, time_budget, ds, dv, no_compare, out, no_files, as_json,
-         **vehicle_kw):  # fmt: skip
+         allow_stops, time_weight, time_budget, ds, dv, evaluate, no_refine, refine_sweeps, no_compare, out,
+         no_files, as_json, **vehicle_kw):  # fmt: skip
     """The speed profile to drive over a road: minimum travel time plus weighted discomfort,
     within the speed, acceleration and jerk limits, with the body's peak acceleration, the tyre
     loads and the bump stops kept in bounds, found by dynamic programming over the batched
@@ -72,11 +80,14 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
         raise click.BadParameter(f"must lie within --v-min..--v-max ({v_min:g}..{v_max:g} km/h)"
                                  f", got {v_start:g}", param_hint="--v-start")  # fmt: skip
     _, road = _road(road_text, envelope)
+    if evaluate is not None:
+        return _evaluate(evaluate, road, vehicle, limits, time_weight, as_json)
     if not no_files:
         check_writable(out)
     try:
         res = plan_speed(road, vehicle, limits, grid, time_weight, v_start,
-                         time_budget=time_budget)  # fmt: skip
+                         time_budget=time_budget, refine=not no_refine,
+                         refine_sweeps=refine_sweeps)  # fmt: skip
     except NoAdmissiblePlan as exc:
         raise click.UsageError(str(exc)) from None
     summary = _summary(res, road)
@@ -85,7 +96,8 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
         from ridechaos.plan._compare import best_constant, compare
 
         best = best_constant(road, vehicle, limits, grid, time_weight)
-        summary["comparison"] = compare(road, vehicle, res, limits, best)
+        summary["comparison"] = compare(road, vehicle, res, limits, best, v_start=v_start,
+                                        time_weight=time_weight)  # fmt: skip
     summary["configuration"] = {"vehicle": vehicle.to_dict(), "road": road.to_dict(),
                                 "envelope": envelope}  # fmt: skip
     if not no_files:
@@ -95,16 +107,17 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
 
         folder = Path(out)
         folder.mkdir(parents=True, exist_ok=True)
+        # every sample of the driven table, floats as repr writes them (they read back exactly)
         with atomic_path(folder / "plan.csv") as tmp, open(tmp, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["s_m", "v_kmh", "t_s", "a_x"])
             for row in zip(res["s"], ms_to_kmh(res["v"]), res["t"], res["a_x"], strict=True):
-                w.writerow([f"{x:.6g}" for x in row])
+                w.writerow([repr(float(x)) for x in row])
         with atomic_path(folder / "speed_table.csv") as tmp, open(tmp, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["t_s", "v_kmh"])
-            for tt, vv in zip(res["t"][::10], ms_to_kmh(res["v"][::10]), strict=True):
-                w.writerow([f"{tt:.6g}", f"{vv:.6g}"])
+            for tt, vv in zip(res["t"], ms_to_kmh(res["v"]), strict=True):
+                w.writerow([repr(float(tt)), repr(float(vv))])
         files = [folder / "plan.csv", folder / "speed_table.csv"]
         files += save_figure(plot_plan(res, road), folder / "plan")
         summary["files"] = [str(f) for f in files] + [str(folder / "plan.json")]
@@ -113,7 +126,12 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
         click.echo(json.dumps(_clean(summary)))
     else:
         fin = summary["final"]
-        click.echo(f"plan over {road.name}: {fin.get('time_s', float('nan')):.2f} s, "
+        ref = summary.get("refinement") or {}
+        if ref.get("accepted"):
+            click.echo(f"refined on the real pass: J {ref['grid_plan']['cost_J']:.4f} -> "
+                       f"{ref['refined']['cost_J']:.4f} ({ref['evaluations']} passes)")
+        click.echo(f"plan over {road.name}: J {fin.get('cost_J', float('nan')):.4f}, "
+                   f"{fin.get('time_s', float('nan')):.2f} s, "
                    f"{summary['grid']['stretches']} stretches x {summary['grid']['speeds']} "
                    f"speeds, {summary['repairs']} repair(s); constraints hold: "
                    f"{fin.get('all_constraints_hold')}")  # fmt: skip
@@ -143,6 +161,7 @@ def _summary(res, road) -> dict:
     return {
         "road": road.name, "final": fin, "grid_time_s": res["grid_time_s"],
         "grid_cost": res["grid_cost"], "repairs": res["repairs"],
+        "refinement": res.get("refinement"), "grid_note": res.get("grid_note"),
         "grid": {"ds_m": res["grid"]["ds"], "dv_kmh": res["grid"]["dv_kmh"],
                  "stretches": len(active), "speeds": int(len(res["speeds_kmh"]))},
         "limits": res["limits"], "time_weight": res["time_weight"],
@@ -153,3 +172,78 @@ def _summary(res, road) -> dict:
         "speed_kmh_max": float(ms_to_kmh(res["v"].max())),
         "active_constraints": runs,
     }  # fmt: skip
+
+
+def read_speed_table(path: str):
+    """``(t, v)`` (s, m/s) from a CSV with ``t_s`` and ``v_kmh`` columns (a header naming
+    them, in any order, as ``speed_table.csv`` and ``plan.csv`` have), or headerless ``t, v``
+    rows; ``ValueError`` with a one-line reason for anything else."""
+    import numpy as np
+
+    from ridechaos.units import kmh_to_ms
+
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].strip().startswith("#")]
+    if not rows:
+        raise ValueError(f"{path}: empty; expected 't_s,v_kmh' rows")
+    head = [c.strip() for c in rows[0]]
+    cols, first = (0, 1), 1
+    try:
+        float(head[0])
+    except ValueError:
+        first = 2
+        if "t_s" not in head or "v_kmh" not in head:
+            raise ValueError(f"{path}: the header {','.join(head)!r} has no t_s and v_kmh "
+                             "columns") from None  # fmt: skip
+        cols = (head.index("t_s"), head.index("v_kmh"))
+        rows = rows[1:]
+    t, v = [], []
+    for n, r in enumerate(rows, start=first):
+        try:
+            t.append(float(r[cols[0]]))
+            v.append(float(r[cols[1]]))
+        except (ValueError, IndexError):
+            raise ValueError(f"{path}: bad row {n}: {','.join(r)!r}") from None
+    t, v = np.array(t), np.array(v)
+    if t.size < 2:
+        raise ValueError(f"{path}: a speed table needs at least 2 rows, got {t.size}")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
+        raise ValueError(f"{path}: the table holds a value that is not finite")
+    if t[0] != 0.0 or np.any(np.diff(t) <= 0):
+        raise ValueError(f"{path}: the times must start at 0 and strictly increase")
+    if np.any(v <= 0):
+        raise ValueError(f"{path}: the speeds must all be > 0 km/h")
+    return t, kmh_to_ms(v)
+
+
+def _evaluate(path, road, vehicle, limits, time_weight, as_json) -> int:
+    """``plan --evaluate``: the judge of any profile, the planner's final check."""
+    from ridechaos.plan import drive
+
+    try:
+        t, v = read_speed_table(path)
+    except ValueError as exc:
+        raise click.UsageError(str(exc)) from None
+    fin, _ = drive(road, vehicle, t, v, limits, time_weight)
+    fin["table"] = str(path)
+    fin["road"] = road.name
+    fin["limits"] = {k: getattr(limits, k) for k in limits.__dataclass_fields__}
+    if as_json:
+        click.echo(json.dumps(_clean(fin)))
+        return 0
+    if fin["status"] != "ok":
+        click.echo(f"{path} over {road.name}: the pass {fin['status']}: {fin.get('reason', '')}")
+        return 0
+    click.echo(f"{path} over {road.name}: J {fin['cost_J']!r} = {time_weight:g} x T "
+               f"{fin['time_s']!r} s + D {fin['discomfort_D']!r} m^2/s^3 "
+               f"({fin['rk4_steps']} RK4 steps)")  # fmt: skip
+    click.echo(f"  a_w {fin['a_w_seat']:.4f} m/s^2, VDV {fin['vdv_seat']:.4f} m/s^1.75, peak "
+               f"{fin['peak_body_acceleration_g']:.4f} g, min load ratio front "
+               f"{fin['min_load_ratio_front']:.4f} rear {fin['min_load_ratio_rear']:.4f}")
+    for name, c in fin["constraints"].items():
+        rel = "<=" if name not in ("tyre_load", "road_covered") else (
+            ">" if name == "tyre_load" else ">=")  # fmt: skip
+        click.echo(f"  {name:18s} {'pass' if c['ok'] else 'FAIL'}  {c['value']:.6g} "
+                   f"(must be {rel} {c['limit']:.6g})")  # fmt: skip
+    click.echo(f"all constraints hold: {fin['all_constraints_hold']}")
+    return 0

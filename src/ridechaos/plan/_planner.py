@@ -181,17 +181,64 @@ def smooth_profile(edges, vb, a_max: float, jerk_max: float, dt: float = 0.01):
     return t, s, v, a
 
 
-def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decimate=None):
-    """One continuous simulation of a speed history ``v(t)`` (m/s) over the road: the measures
-    and the check of every constraint at every sample."""
-    from ridechaos.comfort._road import pass_measures, pass_signals
+def drive(road, vehicle, t, v, limits: PlanLimits, time_weight: float = 1.0):
+    """One continuous simulation of a speed history ``v(t)`` (m/s, a table joined by PCHIP)
+    over the road: the measures, the cost ``J = w_t T + D`` and the check of every constraint
+    at every RK4 step (nothing decimated: a constraint touched for one step fails).
+
+    The acceleration and the jerk are the table's (``numpy.gradient`` of ``v``, then of ``a``,
+    over ``t``); the speed limit is checked on the table (PCHIP never overshoots it) and at
+    every step; the body's peak acceleration, the tyre loads and the stops at every step.
+    ``D`` is the energy of the seat's Wk-weighted acceleration, the record zero-padded to at
+    least twice its length (the next fast FFT length) so that the weighting is a linear filter.
+    """
+    out, sig, hist = pass_cost(road, vehicle, t, v, limits, time_weight)
+    if out["status"] != "ok":
+        return out, None
+    from ridechaos.comfort._road import pass_measures
+
+    th, y, s, vv = hist
+    out.update(pass_measures(th, y, s, vv, vehicle, road, signals=sig))
+    bad = (np.abs(sig["a_body"]) > limits.peak_accel_g * vehicle.g) | np.any(
+        sig["ratio"] <= limits.min_load_ratio, axis=1)  # fmt: skip
+    if not limits.allow_stops:
+        bad |= np.any(sig["on_stop"], axis=1)
+    trace = {"t": th, "s": s, "v": vv, "a_body": sig["a_body"], "load_ratio": sig["ratio"],
+             "violation": bad}  # fmt: skip
+    return out, trace
+
+
+_WEIGHTS: dict = {}
+
+
+def _discomfort(a_seat, fs: float) -> float:
+    """``D``: the energy (m^2/s^3) of the Wk-weighted seat acceleration ``a_seat`` sampled at
+    ``fs`` Hz, filtered through its spectrum with the record zero-padded to at least twice its
+    length."""
+    from scipy.fft import irfft, next_fast_len, rfft
+
+    from ridechaos.comfort._iso2631 import weighting
+
+    n = next_fast_len(2 * a_seat.size, real=True)
+    key = (n, fs)
+    if key not in _WEIGHTS:
+        _WEIGHTS.clear()
+        _WEIGHTS[key] = weighting(np.fft.rfftfreq(n, d=1.0 / fs), "Wk")
+    aw = irfft(rfft(a_seat, n=n) * _WEIGHTS[key], n=n)[: a_seat.size]
+    return float(np.sum(aw * aw) / fs)
+
+
+def pass_cost(road, vehicle, t, v, limits: PlanLimits, time_weight: float = 1.0):
+    """The core of :func:`drive` (cost and constraints, no comfort measures):
+    ``(out, signals, (t, y, s, v) of every step)``."""
+    from ridechaos.comfort._road import pass_signals
     from ridechaos.integrate import Numerics, simulate_history
     from ridechaos.speed import SpeedTable
 
-    prof = SpeedTable(t=tuple(t), v=tuple(np.maximum(v, 0.05)))
-    dt = min(1e-3, road.spacing / float(np.max(v)))
-    dec = record_decimate or max(1, int(round(0.002 / dt)))
-    hist = simulate_history(prof, vehicle, road, Numerics(), decimate=dec)
+    t = np.asarray(t, dtype=float)
+    v = np.asarray(v, dtype=float)
+    prof = SpeedTable(t=tuple(t), v=tuple(v))
+    hist = simulate_history(prof, vehicle, road, Numerics(), decimate=1)
     status = hist.attrs["status"]
     th = hist["time"].values
     y = hist["state"].values
@@ -202,36 +249,49 @@ def drive(road, vehicle, t, v, limits: PlanLimits, v_limit_fn=None, record_decim
         from ridechaos.integrate._roads import explain_divergence
 
         out["reason"] = explain_divergence(th, y, vehicle)
-        return out, None
+        return out, None, None
     sig = pass_signals(y, s, vv, vehicle, road)
-    m = pass_measures(th, y, s, vv, vehicle, road, signals=sig)
+    discomfort = _discomfort(sig["a_seat"], 1.0 / float(np.median(np.diff(th))))
     a_body, ratio = sig["a_body"], sig["ratio"]
     acc_t = np.gradient(v, t)
     jerk = np.gradient(acc_t, t)
-    checks = {
-        "speed_limit": bool(np.all(ms_to_kmh(v) <= limits.v_max_kmh + 1e-6)),
-        "acceleration": bool(np.all(np.abs(acc_t) <= limits.a_max * 1.001)),
-        "jerk": bool(np.all(np.abs(jerk) <= limits.jerk_max * 1.01)),
-        "peak_acceleration": bool(np.all(np.abs(a_body) <= limits.peak_accel_g * vehicle.g)),
-        "tyre_load": bool(np.all(ratio > limits.min_load_ratio)),
-        "stops": bool(limits.allow_stops or not np.any(sig["on_stop"])),
+    g = vehicle.g
+    length = road.end + vehicle.wheelbase - road.start
+    v_top = max(float(np.max(v)), float(np.max(vv)))
+    n_stop = int(np.count_nonzero(np.any(sig["on_stop"], axis=1)))
+    # (value, limit, holds): the limits' tolerances are rounding's, 1e-9 (speed), 1e-6 (a, jerk)
+    cons = {
+        "speed_limit": (ms_to_kmh(v_top), limits.v_max_kmh,
+                        ms_to_kmh(v_top) <= limits.v_max_kmh * (1 + 1e-9)),
+        "acceleration": (float(np.max(np.abs(acc_t))), limits.a_max,
+                         float(np.max(np.abs(acc_t))) <= limits.a_max * (1 + 1e-6)),
+        "jerk": (float(np.max(np.abs(jerk))), limits.jerk_max,
+                 float(np.max(np.abs(jerk))) <= limits.jerk_max * (1 + 1e-6)),
+        "peak_acceleration": (float(np.max(np.abs(a_body))) / g, limits.peak_accel_g,
+                              bool(np.all(np.abs(a_body) <= limits.peak_accel_g * g))),
+        "tyre_load": (float(np.min(ratio)), limits.min_load_ratio,
+                      bool(np.all(ratio > limits.min_load_ratio))),
+        "stops": (float(n_stop), 0.0, bool(limits.allow_stops or n_stop == 0)),
+        "road_covered": (float(s[-1] - road.start), length,
+                         bool(s[-1] - road.start >= length - 1e-6)),
     }  # fmt: skip
-    bad = (np.abs(a_body) > limits.peak_accel_g * vehicle.g) | np.any(
-        ratio <= limits.min_load_ratio, axis=1)  # fmt: skip
-    if not limits.allow_stops:
-        bad |= np.any(sig["on_stop"], axis=1)
-    out.update(m)
-    out["checks"] = checks
-    out["all_constraints_hold"] = all(checks.values())
+    out["discomfort_D"] = discomfort
+    out["time_weight"] = float(time_weight)
+    out["cost_J"] = float(time_weight * prof.duration + discomfort)
+    out["rk4_steps"] = int(th.size - 1)
+    out["constraints"] = {k: {"value": float(val), "limit": float(lim), "ok": bool(ok)}
+                          for k, (val, lim, ok) in cons.items()}  # fmt: skip
+    out["checks"] = {k: c["ok"] for k, c in out["constraints"].items()}
+    out["all_constraints_hold"] = all(out["checks"].values())
     out["min_load_ratio"] = float(np.min(ratio))
-    trace = {"t": th, "s": s, "v": vv, "a_body": a_body, "load_ratio": ratio, "violation": bad}
-    return out, trace
+    return out, sig, (th, y, s, vv)
 
 
 def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimits(),
                grid: PlanGrid = PlanGrid(), time_weight: float = 1.0,
                v_start_kmh: float | None = None, check: bool = True,
-               time_budget: float | None = None) -> dict:  # fmt: skip
+               time_budget: float | None = None, refine: bool = True,
+               refine_sweeps: int = 3) -> dict:  # fmt: skip
     """Plan the speed over ``road`` (a ``RoadProfile``): see the module's docstring.
 
     With ``time_budget`` (s), the time weight is raised from ``time_weight`` to the smallest
@@ -249,6 +309,7 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
     """
     if not (math.isfinite(time_weight) and time_weight > 0):
         raise ValueError(f"time_weight must be a finite number > 0, got {time_weight!r}")
+    grid_note = None
     edges, v, energy, ok, why = stretch_table(road, vehicle, limits, grid)
     vlim = np.full(edges.size - 1, kmh_to_ms(limits.v_max_kmh))
     v0 = kmh_to_ms(v_start_kmh) if v_start_kmh is not None else None
@@ -288,8 +349,28 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
                 f"no speed from {limits.v_min_kmh:g} to {limits.v_max_kmh:g} km/h is admissible "
                 f"on the stretch {edges[k]:.0f}-{edges[k + 1]:.0f} m ({', '.join(reasons)}); "
                 "lower --v-min, or relax --peak-accel / --min-load")  # fmt: skip
-        raise NoAdmissiblePlan("no speed profile on the grid joins the admissible speeds within "
-                               f"--a-max {limits.a_max:g} m/s^2; raise it or refine the grid")
+        # the grid or the limit? The DP can only change speed by whole steps of dv within one
+        # stretch; try the speed step halved (twice): a profile found there means the grid was
+        # the cause, and the plan goes on with it
+        finer = grid
+        for _ in range(2):
+            finer = PlanGrid(grid.ds, finer.dv_kmh / 2, grid.record_rate)
+            edges, v, energy, ok, why = stretch_table(road, vehicle, limits, finer)
+            path, cost, t_grid = dp_plan(edges, v, energy, ok, time_weight, limits.a_max, vlim,
+                                         v0)  # fmt: skip
+            if path is not None:
+                step = _smallest_change(v, grid.dv_kmh, grid.ds)
+                grid_note = (f"no profile on --dv {grid.dv_kmh:g} km/h: with --ds {grid.ds:g} m "
+                             f"one speed step needs up to {step:.2f} m/s^2 (--a-max "
+                             f"{limits.a_max:g}); planned with --dv {finer.dv_kmh:g}")
+                grid = finer
+                break
+        else:
+            raise NoAdmissiblePlan(
+                f"no speed profile joins the admissible speeds within --a-max {limits.a_max:g} "
+                f"m/s^2, on --dv {grid.dv_kmh:g} km/h nor on {finer.dv_kmh:g} km/h (the grid "
+                "is not the cause): raise --a-max, or relax the limits that fix the speeds "
+                "(--v-start, --peak-accel, --min-load)")  # fmt: skip
     vb = v[path]
     t, s, vs, a = smooth_profile(edges, vb, limits.a_max, limits.jerk_max)
     repairs = 0
@@ -299,7 +380,7 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
         # minimum a little: where the continuous pass breaks a constraint, the grid speed chosen
         # there (and all above it) is struck off for the stretches around, and the plan is made
         # again, until the continuous pass holds (at most 8 times)
-        final, trace = drive(road, vehicle, t, vs, limits)
+        final, trace = drive(road, vehicle, t, vs, limits, time_weight)
         while (final["status"] != "ok" or not final["all_constraints_hold"]) and repairs < 8:
             if trace is None:
                 bad_s = s[np.argmax(vs)] if final["status"] != "ok" else None
@@ -323,19 +404,54 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
                                        + "); relax the limits or lower --v-min")  # fmt: skip
             vb = v[path]
             t, s, vs, a = smooth_profile(edges, vb, limits.a_max, limits.jerk_max)
-            final, trace = drive(road, vehicle, t, vs, limits)
+            final, trace = drive(road, vehicle, t, vs, limits, time_weight)
             repairs += 1
+    refinement = None
+    if check and refine and final["status"] == "ok" and final["all_constraints_hold"]:
+        from ridechaos.plan._refine import refine_plan
+
+        got = refine_plan(road, vehicle, limits, t, vs, time_weight, v0,
+                          max_sweeps=refine_sweeps)  # fmt: skip
+        refinement = {"grid_plan": _figures(final), "accepted": False}
+        if got is not None:
+            t2, v2, fin2, info = got
+            refinement.update(info)
+            refinement["refined"] = _figures(fin2)
+            fits = time_budget is None or fin2["time_s"] <= time_budget
+            if fin2["all_constraints_hold"] and fin2["cost_J"] < final["cost_J"] and fits:
+                from ridechaos.speed import SpeedTable
+
+                refinement["accepted"] = True
+                t, vs = t2, v2
+                s = road.start + SpeedTable(t=tuple(t), v=tuple(vs)).position(t)
+                a = np.gradient(vs, t)
+                final, trace = drive(road, vehicle, t, vs, limits, time_weight)
     result = {
+        "refinement": refinement,
         "limits": asdict(limits), "grid": asdict(grid), "time_weight": time_weight,
         "boundaries_m": edges, "boundary_speed_kmh": ms_to_kmh(vb), "grid_cost": cost,
         "grid_time_s": t_grid, "t": t, "s": s, "v": vs, "a_x": a,
         "active": [str(w) for w in _active(edges, vb, v, ok, why, limits)],
         "repairs": repairs, "speeds_kmh": ms_to_kmh(v), "time_budget_s": time_budget,
+        "grid_note": grid_note,
     }  # fmt: skip
     if check:
         result["final"] = final
         result["trace"] = trace
     return result
+
+
+def _smallest_change(v, dv_kmh, ds) -> float:
+    """The largest, over the grid speeds ``v`` (m/s), of the acceleration (m/s^2) that one
+    speed step ``dv_kmh`` within one stretch ``ds`` m needs."""
+    dv = kmh_to_ms(dv_kmh)
+    return float(np.max(((v + dv) ** 2 - v**2) / (2 * ds)))
+
+
+def _figures(fin) -> dict:
+    keys = ("cost_J", "time_s", "discomfort_D", "a_w_seat", "vdv_seat",
+            "peak_body_acceleration_g", "min_load_ratio", "all_constraints_hold")  # fmt: skip
+    return {k: fin[k] for k in keys if k in fin}
 
 
 def _active(edges, vb, v, ok, why, limits):
