@@ -45,6 +45,7 @@ DEFAULT_TESTS = [
     "tests/test_cli_edges.py", "tests/test_config.py", "tests/test_roads.py",
     "tests/test_vehicle.py", "tests/test_plan.py", "tests/test_basins.py",
     "tests/test_explore_units.py", "tests/test_nonsmooth_orbits.py", "tests/test_normal_form.py",
+    "tests/test_plan_optimal.py",
 ]  # fmt: skip
 
 
@@ -337,6 +338,25 @@ MUTANTS = [
            "    tr4 = (np.trace(j4) if on_switch[1] is None\n",
            "    tr4 = (np.trace(j4) if True\n",
            "Liouville quadrature: a stage beyond a kink brings the far side's trace"),
+    Mutant("M95", "plan", "plan/_planner.py",
+           "    hist = simulate_history(prof, vehicle, road, Numerics(), decimate=1)\n",
+           "    hist = simulate_history(prof, vehicle, road, Numerics(), decimate=2)\n",
+           "final check decimated again: a constraint touched between recorded steps passes"),
+    Mutant("M96", "plan", "plan/_planner.py",
+           "        got = refine_plan(road, vehicle, limits, t, vs, time_weight, v0,\n",
+           "        got = None and refine_plan(road, vehicle, limits, t, vs, time_weight, v0,\n",
+           "planner: the refinement on the real pass skipped (the coarse grid's plan returned)"),
+    Mutant("M97", "cli", "cli/_plan.py",
+           '    for name, c in fin["constraints"].items():\n',
+           '    for name, c in list(fin["constraints"].items())[:-1]:\n',
+           "plan --evaluate: one constraint left out of the report"),
+    Mutant("M98", "cli", "cli/_plan.py",
+           "                w.writerow([repr(float(tt)), repr(float(vv))])\n",
+           '                w.writerow([f"{tt:.6g}", f"{vv:.6g}"])\n',
+           "speed_table.csv rounded to 6 digits: re-driven, it gives another J"),
+    Mutant("M99", "plan", "plan/_compare.py",
+           "    v0 = None if v_start is None else kmh_to_ms(v_start)\n", "    v0 = None\n",
+           "comparison: the constant-speed rows ignore --v-start"),
 ]  # fmt: skip
 
 
