@@ -1,7 +1,8 @@
 """Is the plan the optimum? On three examples, the plan (grid optimum, then its refinement on the
 real pass) against a search of the brake-late family: hold the start speed, brake at a level up
 to a_max (jerk at j_max in the ramps) to a crossing speed reached near each hump zone, hold it,
-accelerate after (the same level, jerk, crossing speed and offsets at every zone). Every
+accelerate after, back to the start speed or, between zones, as far as the next braking allows
+(the same level, jerk, crossing speed and offsets at every zone). Every
 candidate is judged by the planner's own final check (``drive``: J and every constraint at every
 RK4 step). The search is a grid over the family's parameters, then Nelder-Mead from its three
 best admissible points.
@@ -31,10 +32,26 @@ EXAMPLES = {
 
 
 def brake_late(road, limits, c0, vx, A, B, b_off, e_off):
+    """The family's profile: after each zone but the last the car accelerates back toward
+    ``c0`` as far as the next braking allows (the highest such speed, by bisection)."""
     zones = hump_zones_merged(road, CAR)
-    rows = [[za + b_off, zb + CAR.wheelbase + e_off, vx, A, B, c0] for za, zb in zones]
-    return dip_profile(rows, zones, road.start, road.end + CAR.wheelbase, c0, limits.a_max,
-                       limits.jerk_max, CAR.wheelbase)  # fmt: skip
+
+    def make(c_mid):
+        rows = [[za + b_off, zb + CAR.wheelbase + e_off, vx, A, B, c_mid] for za, zb in zones]
+        rows[-1][5] = c0
+        return dip_profile(rows, zones, road.start, road.end + CAR.wheelbase, c0, limits.a_max,
+                           limits.jerk_max, CAR.wheelbase)  # fmt: skip
+
+    prof = make(c0)
+    if prof is not None or len(zones) == 1:
+        return prof
+    lo, hi = vx, c0
+    if make(lo) is None:
+        return None
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if make(mid) is not None else (lo, mid)
+    return make(lo)
 
 
 def judge(road, limits, x):

@@ -199,3 +199,22 @@ def test_a_limit_that_forbids_any_profile_is_named_as_the_cause():
     with pytest.raises(NoAdmissiblePlan, match="the grid is not the cause"):
         plan_speed(ROAD, CAR, PlanLimits(v_max_kmh=50.0, a_max=0.05), PlanGrid(5.0, 2.5),
                    v_start_kmh=50.0, check=False)  # fmt: skip
+
+
+@pytest.mark.slow
+def test_no_brake_late_profile_beats_the_plan_on_the_readme_example():
+    """The README's example (two Watts humps, from 50 km/h): the benchmark's search of the
+    brake-late family, judged by the final check, finds no admissible profile with a lower J."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_plan_optimal.py"
+    spec = importlib.util.spec_from_file_location("bench_plan_optimal", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    road = R.preset("watts", count=2, spacing=60, run_in=100)
+    res = plan_speed(road, CAR, LIMITS, v_start_kmh=50.0)
+    assert res["refinement"]["accepted"] and res["final"]["all_constraints_hold"]
+    (j_best, _), n = bench.search(road, LIMITS, rc.kmh_to_ms(50.0))
+    assert n > 500 and np.isfinite(j_best)
+    assert res["final"]["cost_J"] <= j_best
