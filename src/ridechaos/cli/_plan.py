@@ -63,7 +63,8 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
     """The speed profile to drive over a road: minimum travel time plus weighted discomfort,
     within the speed, acceleration and jerk limits, with the body's peak acceleration, the tyre
     loads and the bump stops kept in bounds, found by dynamic programming over the batched
-    nonlinear simulation and checked by one continuous simulation of the whole pass."""
+    nonlinear simulation, refined on the real pass and checked by one continuous simulation of
+    the whole pass at every RK4 step. With --evaluate TABLE, judge a given profile instead."""
     from ridechaos.plan import NoAdmissiblePlan, PlanGrid, PlanLimits, plan_speed
 
     try:

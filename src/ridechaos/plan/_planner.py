@@ -18,7 +18,10 @@ front axle is on the stretch, plus the wheelbase's lag for the rear). Dynamic pr
 smoothed to the jerk limit (a centred moving average of the speed over ``2 a_max / j_max``
 seconds, which bounds the jerk by construction and never raises the speed above its window's
 maximum), and one continuous simulation of the whole smoothed pass (variable speed, the real
-kernel) gives the reported figures and checks every constraint at every sample.
+kernel) gives the reported figures and checks every constraint at every RK4 step. The grid plan
+is then refined on the real pass (``_refine.py``: a jerk-limited family with six numbers per hump
+zone, Nelder-Mead on ``J``); the refined profile is kept when it holds every constraint and
+lowers ``J``.
 """
 
 from __future__ import annotations
