@@ -135,7 +135,8 @@ def main(names) -> None:
                   f"hold end {e:+.2f} m")  # fmt: skip
         print(f"searched {n} brake-late profiles in {t2 - t1:.0f} s; one beats the plan: "
               f"{bool(np.isfinite(j_bl) and j_bl < res['final']['cost_J'])} "
-              f"(plan J - best brake-late J = {res['final']['cost_J'] - j_bl:+.4f})")
+              f"(plan J - best brake-late J = {res['final']['cost_J'] - j_bl:+.3e}; plan J "
+              f"{res['final']['cost_J']!r}, brake-late J {j_bl!r})")
         sys.stdout.flush()
 
 
