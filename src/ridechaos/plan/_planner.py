@@ -426,9 +426,13 @@ def plan_speed(road, vehicle: Vehicle = Vehicle(), limits: PlanLimits = PlanLimi
 
                 refinement["accepted"] = True
                 t, vs = t2, v2
-                s = road.start + SpeedTable(t=tuple(t), v=tuple(vs)).position(t)
                 a = np.gradient(vs, t)
                 final, trace = drive(road, vehicle, t, vs, limits, time_weight)
+    if check:
+        from ridechaos.speed import SpeedTable
+
+        # the positions of the driven table (PCHIP), as the final check drives it
+        s = road.start + SpeedTable(t=tuple(t), v=tuple(vs)).position(t)
     result = {
         "refinement": refinement,
         "limits": asdict(limits), "grid": asdict(grid), "time_weight": time_weight,
