@@ -404,6 +404,9 @@ MUTANTS = [
     Mutant("M99", "plan", "plan/_compare.py",
            "    v0 = None if v_start is None else kmh_to_ms(v_start)\n", "    v0 = None\n",
            "comparison: the constant-speed rows ignore --v-start"),
+    Mutant("M105", "maps", "cli/_plan.py", 'route, res["t"], res["v"], s=res["s"], a=res["a_x"])))',
+           'route, res["t"], res["v"], s=None, a=res["a_x"])))',
+           "plan --map: the trajectory's positions integrated again instead of the plan's own"),
 ]  # fmt: skip
 
 

@@ -49,6 +49,19 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 @click.option("--refine-sweeps", type=click.IntRange(1, 20), default=3, show_default=True,
               help="most sweeps of the refinement over the hump zones (each ends early when "
                    "it gains less than 1e-6 of J)")
+@click.option("--map", "map_path", type=click.Path(dir_okay=False), default=None,
+              help="plan over a route through a Lanelet2 map (as Autoware writes it) with its "
+                   "speed bumps in place, instead of --road; also writes trajectory.csv")  # fmt: skip
+@click.option("--lanelets", default=None,
+              help="the route: lanelet ids in driving order, comma-separated  [default: the "
+                   "map's lanelets when they form one chain]")  # fmt: skip
+@click.option("--shape", default="circular", show_default=True,
+              help="hump shape of a map's bump without a `shape` tag")
+@click.option("--limits", "limits_preset", type=click.Choice(["default", "autoware", "apollo"]),
+              default="default", show_default=True,
+              help="longitudinal limits: autoware's normal ones (1.0 m/s^2, 1.0 m/s^3) or "
+                   "apollo's (4.0 m/s^2, 2.0 m/s^3: the smaller of its acceleration and "
+                   "deceleration bounds) unless --a-max/--jerk-max are given")  # fmt: skip
 @click.option("--no-compare", is_flag=True,
               help="skip the comparison with constant speeds and the braking recipe")
 @click.option("--out", type=click.Path(file_okay=False), default="ridechaos-out/plan",
@@ -58,8 +71,9 @@ from ._roads import ENVELOPE_CHOICES, ROAD_HELP, _clean, _road
 @vehicle_options
 @with_config
 def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel, min_load,
-         allow_stops, time_weight, time_budget, ds, dv, evaluate, no_refine, refine_sweeps, no_compare, out,
-         no_files, as_json, **vehicle_kw):  # fmt: skip
+         allow_stops, time_weight, time_budget, ds, dv, evaluate, no_refine, refine_sweeps,
+         map_path, lanelets, shape, limits_preset, no_compare, out, no_files, as_json,
+         **vehicle_kw):  # fmt: skip
     """The speed profile to drive over a road: minimum travel time plus weighted discomfort,
     within the speed, acceleration and jerk limits, with the body's peak acceleration, the tyre
     loads and the bump stops kept in bounds, found by dynamic programming over the batched
@@ -67,6 +81,19 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
     the whole pass at every RK4 step. With --evaluate TABLE, judge a given profile instead."""
     from ridechaos.plan import NoAdmissiblePlan, PlanGrid, PlanLimits, plan_speed
 
+    from ._options import given
+
+    preset_limits = {"default": None, "autoware": (1.0, 1.0), "apollo": (4.0, 2.0)}[limits_preset]
+    if preset_limits is not None:  # a preset's values unless the flags are given
+        a_max = a_max if given("a_max") else preset_limits[0]
+        jerk_max = jerk_max if given("jerk_max") else preset_limits[1]
+    route = None
+    if map_path is not None:
+        if given("road_text"):
+            raise click.UsageError("give --road or --map, not both")
+        route, v_max = _route(map_path, lanelets, shape, v_max)
+    elif lanelets is not None:
+        raise click.BadParameter("needs --map", param_hint="--lanelets")
     try:
         vehicle = take_vehicle(vehicle_kw)
         limits = PlanLimits(v_max, v_min, a_max, jerk_max, peak_accel, min_load, allow_stops)
@@ -80,7 +107,14 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
     if v_start is not None and not (v_min <= v_start <= v_max):
         raise click.BadParameter(f"must lie within --v-min..--v-max ({v_min:g}..{v_max:g} km/h)"
                                  f", got {v_start:g}", param_hint="--v-start")  # fmt: skip
-    _, road = _road(road_text, envelope)
+    if route is None:
+        _, road = _road(road_text, envelope)
+    else:
+        road = route.road
+        if envelope != "point":
+            from ridechaos.road._envelope import envelope as tyre_envelope
+
+            road = tyre_envelope(road, envelope)
     if evaluate is not None:
         return _evaluate(evaluate, road, vehicle, limits, time_weight, as_json)
     if not no_files:
@@ -93,6 +127,11 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
         raise click.UsageError(str(exc)) from None
     summary = _summary(res, road)
     summary["v_start_kmh"] = v_start
+    summary["limits_preset"] = limits_preset
+    if route is not None:
+        summary["route"] = {"map": str(map_path), "lanelets": list(route.lanelets),
+                            "length_m": route.length_m, "v_max_kmh": v_max,
+                            "bumps": [dict(b) for b in route.bumps]}  # fmt: skip
     if not no_compare:
         from ridechaos.plan._compare import best_constant, compare
 
@@ -120,6 +159,11 @@ def plan(road_text, envelope, v_max, v_min, v_start, a_max, jerk_max, peak_accel
             for tt, vv in zip(res["t"], ms_to_kmh(res["v"]), strict=True):
                 w.writerow([repr(float(tt)), repr(float(vv))])
         files = [folder / "plan.csv", folder / "speed_table.csv"]
+        if route is not None:
+            from ridechaos.maps import trajectory, write_trajectory_csv
+
+            files.append(write_trajectory_csv(folder / "trajectory.csv", trajectory(
+                route, res["t"], res["v"], s=res["s"], a=res["a_x"])))  # fmt: skip
         files += save_figure(plot_plan(res, road), folder / "plan")
         summary["files"] = [str(f) for f in files] + [str(folder / "plan.json")]
         write_text(folder / "plan.json", json.dumps(_clean(summary), indent=1))
@@ -248,3 +292,25 @@ def _evaluate(path, road, vehicle, limits, time_weight, as_json) -> int:
                    f"(must be {rel} {c['limit']:.6g})")  # fmt: skip
     click.echo(f"all constraints hold: {fin['all_constraints_hold']}")
     return 0
+
+
+def _route(map_path, lanelets, shape, v_max):
+    """The route through a map (one-line errors for a bad map or route) and the speed cap: the
+    lowest speed limit of its lanelets where that is below ``v_max`` (the planner takes one
+    limit for the whole road)."""
+    from ridechaos.maps import MapError, read_lanelet_map, route
+    from ridechaos.road._shapes import SHAPES
+
+    if shape not in SHAPES:
+        raise click.BadParameter(f"unknown hump shape {shape!r}; allowed: {', '.join(SHAPES)}",
+                                 param_hint="--shape")  # fmt: skip
+    ids = None if lanelets is None else [x.strip() for x in lanelets.split(",") if x.strip()]
+    try:
+        the_map = read_lanelet_map(map_path)
+        r = route(the_map, ids, shape=shape)
+    except MapError as exc:
+        raise click.BadParameter(str(exc), param_hint="--map") from None
+    except OSError as exc:
+        raise click.BadParameter(f"cannot read {map_path}: {exc.strerror}", param_hint="--map") from None
+    limits = [x for x in r.speed_limit_kmh if x is not None]
+    return r, min([v_max, *limits])
