@@ -6,9 +6,9 @@ import csv
 import json
 
 import numpy as np
+from test_bumps_cli import _map
 
 from ridechaos.cli import main
-from test_bumps_cli import _map
 
 
 def test_plan_over_a_map_writes_a_trajectory_that_is_the_plan(tmp_path, capsys):
