@@ -435,8 +435,12 @@ def test_plan_takes_every_key(tmp_path, capsys):
               "plan": {"envelope": "average", "v_max": 45.0, "v_min": 20.0, "v_start": 40.0,
                        "a_max": 1.5, "jerk_max": 2.0, "peak_accel": 0.6, "min_load": 0.05,
                        "allow_stops": True, "time_weight": 2.0, "time_budget": 60.0, "ds": 5.0,
-                       "dv": 2.5, "no_compare": True, "out": str(out), "json": True}}  # fmt: skip
+                       "dv": 2.5, "no_compare": True, "no_refine": True, "refine_sweeps": 2,
+                       "limits": "autoware", "shape": "cosine", "out": str(out),
+                       "json": True}}  # fmt: skip
     obj = _json_out(["plan", "--config", _write(tmp_path, tables)], capsys)
+    assert "refinement" not in obj or not obj["refinement"]  # no_refine reached the run
+    assert obj["limits_preset"] == "autoware"
     _check_model(obj["configuration"], road=False, numerics=False)
     lim = obj["limits"]
     assert (lim["v_max_kmh"], lim["v_min_kmh"], lim["a_max"], lim["jerk_max"]) == (

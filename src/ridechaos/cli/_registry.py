@@ -43,8 +43,8 @@ COMMANDS = {
              "The speed profile to drive over a road: minimum travel time plus weighted "
              "discomfort, within the speed, acceleration and jerk limits, with the body's peak "
              "acceleration, the tyre loads and the bump stops kept in bounds, found by dynamic "
-             "programming over the batched nonlinear simulation and checked by one continuous "
-             "simulation of the whole pass."),
+             "programming over the batched nonlinear simulation, refined on the real pass and "
+             "checked by one continuous simulation of the whole pass at every RK4 step."),
     "bumps": ("ridechaos.cli._bumps", "bumps",
               "A crossing speed for every speed bump of a Lanelet2 map (as Autoware writes "
               "them): the fastest constant speed at which the nonlinear car holds the peak "
