@@ -203,8 +203,8 @@ def failures(figures: dict, limits: CrossingLimits) -> list[dict]:
             if share is not None and share > 1.0:
                 out.append({"name": f"travel_share_{side}", "value": share, "limit": 1.0,
                             "excess": share})
-    mtvv = figures["mtvv_seat"]
-    if mtvv > limits.max_mtvv:
+    mtvv = figures["mtvv_seat"]  # None in a search's partial figures (``_Passes.run``)
+    if mtvv is not None and mtvv > limits.max_mtvv:
         out.append({"name": "mtvv_seat", "value": mtvv, "limit": limits.max_mtvv,
                     "excess": mtvv / limits.max_mtvv})
     out.sort(key=lambda f: -f["excess"])
@@ -223,7 +223,7 @@ class _Passes:
     ``SEARCH_SETTLE`` s after the rear axle leaves it, steps of at most 1 ms (split at every
     knot), the hump sampled every ``SEARCH_DX``, and only the constraints' figures."""
 
-    def __init__(self, bumps, vehicle: Vehicle, limits: CrossingLimits):
+    def __init__(self, bumps, vehicle: Vehicle, limits: CrossingLimits, reference: bool = False):
         from ridechaos.integrate._api import _pack_vehicles
         from ridechaos.road import RoadProfile
 
@@ -233,6 +233,14 @@ class _Passes:
         self.coarse = [bump_road(b, dx=min(SEARCH_DX, b["length_m"] / 100)) for b in bumps]
         self.p1, self.fast, self.act = _pack_vehicles(vehicle, 1, None)
         self.count = 0
+        # ``reference``: every pass on ``roads_kernel`` and judged whole (``_measure``), the
+        # search as it was first written, which the tests hold the fast search to
+        self.reference = reference
+        w_f, w_r = vehicle.static_loads
+        self.lim = np.array([limits.peak_accel_g * vehicle.g, limits.min_load_ratio,
+                             1.0 if vehicle.has_stops and not limits.allow_stops else 0.0,
+                             w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g,
+                             1.0 if vehicle.force_law == "preloaded" else 0.0])  # fmt: skip
         # every road laid along one for the model's outputs (one call for a whole batch)
         reach = vehicle.wheelbase + kmh_to_ms(limits.v_max_kmh) * limits.settle + 10.0
         self.pitch = max(r.end for r in self.roads) + reach + 10.0
@@ -269,12 +277,15 @@ class _Passes:
         skip = k0 * rec_every
         return road.start + v * skip * dt, (n_steps - skip) * dt, dt, rec_every, k0
 
-    def run(self, requests, whole: bool) -> list[dict]:
+    def run(self, requests, whole: bool, n_fft=None) -> list[dict]:
         """Figures per request ``(road index, speed km/h)``: with ``whole`` all of ``ride``'s
-        measures over its road, else the constraints' figures over the search pass."""
-        from ridechaos.av._kernel import roads_kernel
-        from ridechaos.integrate._api import threads_for
+        measures over its road, else the constraints' figures over the search pass.
 
+        The search's figures of a pass that breaks one of the constraints other than the MTVV
+        may be partial (``"partial": True``, no ``mtvv_seat``): enough to judge it, not to rank
+        its constraints; ``n_fft`` (per request) then gives the full figures of such passes,
+        their MTVV weighted at the FFT length of the batch they were first judged in
+        (``"n_fft"`` of their figures)."""
         m = len(requests)
         if m == 0:
             return []
@@ -283,15 +294,16 @@ class _Passes:
         kmh = np.array([r[1] for r in requests], dtype=float)
         v = kmh_to_ms(kmh)
         num = [self._numerics(int(k), float(vv), whole) for k, vv in zip(kk, v, strict=True)]
-        start = np.array([x[0] for x in num])
-        t_end = np.array([x[1] for x in num])
-        dt = np.array([x[2] for x in num])
-        rec = np.array([x[3] for x in num], dtype=np.int64)
-        k0 = np.array([x[4] for x in num], dtype=np.int64)
-        n_rec = (np.ceil(t_end / dt - 1e-9).astype(np.int64) // rec) + 1
+        arg = {"kk": kk, "kmh": kmh, "v": v,
+               "start": np.array([x[0] for x in num]), "t_end": np.array([x[1] for x in num]),
+               "dt": np.array([x[2] for x in num]),
+               "rec": np.array([x[3] for x in num], dtype=np.int64),
+               "k0": np.array([x[4] for x in num], dtype=np.int64)}  # fmt: skip
         roads = self.roads if whole else self.coarse
-        tol = np.array([1e-9 * roads[int(k)].spacing for k in kk])
-        table = self.tables["whole" if whole else "search"]
+        arg["tol"] = np.array([1e-9 * roads[int(k)].spacing for k in kk])
+        arg["n_rec"] = (np.ceil(arg["t_end"] / arg["dt"] - 1e-9).astype(np.int64)
+                        // arg["rec"]) + 1  # fmt: skip
+        n_rec = arg["n_rec"]
         order = np.argsort(n_rec, kind="stable")
         out = [None] * m
         i = 0
@@ -300,38 +312,204 @@ class _Passes:
             while j < m and (j + 1 - i) * n_rec[order[j]] <= _MAX_SAMPLES:
                 j += 1
             idx = order[i:j]
-            c = idx.size
-            n = int(n_rec[idx].max())
-            ht = np.empty((c, n))
-            hs = np.empty((c, n))
-            hv = np.empty((c, n))
-            hy = np.empty((c, n, 8))
-            nh = np.zeros(c, dtype=np.int64)
-            final = np.full((c, 8), np.nan)
-            status = np.zeros(c, dtype=np.int8)
-            p = np.ascontiguousarray(np.repeat(self.p1, c, axis=0))
-            with threads_for(c):
-                roads_kernel(np.zeros((c, 8)), p, self.fast, self.act, table,
-                             np.ascontiguousarray(kk[idx]), self.vehicle.wheelbase,
-                             np.ascontiguousarray(start[idx]), np.ascontiguousarray(v[idx]),
-                             np.ascontiguousarray(t_end[idx]), np.ascontiguousarray(dt[idx]),
-                             np.ascontiguousarray(tol[idx]), np.ascontiguousarray(rec[idx]),
-                             ht, hs, hv, hy, nh, final, status)  # fmt: skip
-            passes = []
-            for q, r in enumerate(idx):
-                nq = int(nh[q])
-                t, s, y = ht[q, :nq], hs[q, :nq], hy[q, :nq]
-                if whole and k0[r] > 0:  # the run-in at rest, as ``ride`` records it
-                    dtr = float(dt[r] * rec[r])
-                    tp = np.arange(k0[r]) * dtr
-                    t = np.concatenate([tp, t + k0[r] * dtr])
-                    s = np.concatenate([self.roads[int(kk[r])].start + v[r] * tp, s])
-                    y = np.concatenate([np.zeros((int(k0[r]), 8)), y])
-                passes.append((int(r), t, s, y, int(status[q])))
-            figs = self._measure(passes, kk, kmh, v, whole)
+            if whole or self.reference:
+                passes = self._integrate(arg, idx, whole, check=False)
+                figs = self._measure(passes, kk, kmh, v, whole)
+            elif n_fft is not None:
+                figs = self._complete(arg, idx, n_fft)
+            else:
+                figs = self._search(arg, idx)
             for r, fig in figs.items():
                 out[r] = fig
             i = j
+        return out
+
+    def _integrate(self, arg, idx, whole: bool, check: bool) -> list:
+        """The passes ``idx`` of a request (``run``'s ``arg``): ``(r, t, s, y, status,
+        stopped)`` each. ``check``: each pass may stop at its first sample that plainly breaks
+        a constraint (``search_kernel``)."""
+        from ridechaos.av._kernel import roads_kernel, search_kernel
+        from ridechaos.integrate._api import threads_for
+
+        kk, v, dt, rec, k0 = arg["kk"], arg["v"], arg["dt"], arg["rec"], arg["k0"]
+        c = idx.size
+        n = int(arg["n_rec"][idx].max())
+        ht = np.empty((c, n))
+        hs = np.empty((c, n))
+        hv = np.empty((c, n))
+        hy = np.empty((c, n, 8))
+        nh = np.zeros(c, dtype=np.int64)
+        final = np.full((c, 8), np.nan)
+        status = np.zeros(c, dtype=np.int8)
+        stopped = np.zeros(c, dtype=np.int8)
+        p = np.ascontiguousarray(np.repeat(self.p1, c, axis=0))
+        table = self.tables["whole" if whole else "search"]
+        common = (np.zeros((c, 8)), p, self.fast, self.act, table,
+                  np.ascontiguousarray(kk[idx]), self.vehicle.wheelbase,
+                  *(np.ascontiguousarray(arg[key][idx]) for key in ("start", "v", "t_end", "dt",
+                                                                     "tol", "rec")),
+                  ht, hs, hv, hy, nh, final, status)  # fmt: skip
+        with threads_for(c):
+            if self.reference:
+                roads_kernel(*common)
+            else:
+                search_kernel(*common, check, self.lim, stopped)
+        passes = []
+        for q, r in enumerate(idx):
+            nq = int(nh[q])
+            t, s, y = ht[q, :nq], hs[q, :nq], hy[q, :nq]
+            if whole and k0[r] > 0:  # the run-in at rest, as ``ride`` records it
+                dtr = float(dt[r] * rec[r])
+                tp = np.arange(k0[r]) * dtr
+                t = np.concatenate([tp, t + k0[r] * dtr])
+                s = np.concatenate([self.roads[int(kk[r])].start + v[r] * tp, s])
+                y = np.concatenate([np.zeros((int(k0[r]), 8)), y])
+            passes.append((int(r), t, s, y, int(status[q]), bool(stopped[q])))
+        return passes
+
+    def _search(self, arg, idx) -> dict:
+        """The search's figures of one batch ``idx`` (``_measure``'s, to the last bit, where they
+        decide anything).
+
+        Each pass stops at its first sample that plainly breaks a constraint other than the MTVV
+        (a maximum or minimum over the samples kept cannot come back within its limit over the
+        rest); those samples, judged by ``ride``'s measures, decide it: failed, its figures
+        partial. The MTVV is weighted only for the passes that break nothing else, by the one
+        FFT length ``_measure`` gives the whole batch (twice its longest pass that did not
+        diverge); where the stopped passes leave that length open, the longest of them are run
+        whole until it is known."""
+        passes = {g[0]: g for g in self._integrate(arg, idx, False, check=True)}
+        figs = self._constraints([g for g in passes.values() if g[4] == 0], arg)
+        # a stop the measures do not confirm (not expected: the kernel stops only past a
+        # margin) is undone: that pass is run whole
+        redo = np.array([r for r, g in passes.items() if g[5] and not figs[r]["fails"]],
+                        dtype=np.int64)  # fmt: skip
+        if redo.size:
+            again = self._integrate(arg, redo, False, check=False)
+            passes.update({g[0]: g for g in again})
+            figs.update(self._constraints([g for g in again if g[4] == 0], arg))
+        n_fft = self._fft_length(arg, passes)
+        out = {}
+        need = []
+        for r, g in passes.items():
+            if g[4] != 0:
+                out[r] = self._diverged(g, arg)
+            elif figs[r]["fails"]:
+                out[r] = {**figs[r]["figures"], "mtvv_seat": None, "partial": True,
+                          "n_fft": n_fft}  # fmt: skip
+            else:
+                need.append(g)
+        seats = [figs[g[0]]["a_seat"] for g in need]
+        for g, mtvv in zip(need, self._mtvv(seats, n_fft), strict=True):
+            out[g[0]] = {**figs[g[0]]["figures"], "mtvv_seat": mtvv}
+        return out
+
+    def _complete(self, arg, idx, n_fft) -> dict:
+        """The full search figures of passes ``idx``, their MTVV at the FFT lengths given."""
+        passes = self._integrate(arg, idx, False, check=False)
+        figs = self._constraints([g for g in passes if g[4] == 0], arg)
+        out = {}
+        for g in passes:
+            r = g[0]
+            if g[4] != 0:
+                out[r] = self._diverged(g, arg)
+            else:
+                out[r] = {**figs[r]["figures"],
+                          "mtvv_seat": self._mtvv([figs[r]["a_seat"]], int(n_fft[r]))[0]}
+        return out
+
+    def _fft_length(self, arg, passes) -> int:
+        """``_measure``'s FFT length for a batch of search passes: ``next_fast_len`` of twice
+        the longest pass that did not diverge, the stopped passes (whose end is unknown) run
+        whole, longest first, while they could change it."""
+        import scipy.fft as sfft
+
+        def fast(n):
+            return sfft.next_fast_len(2 * int(n), real=True) if n > 0 else 0
+
+        n_rec = arg["n_rec"]
+        known = max((g[1].size for g in passes.values() if g[4] == 0 and not g[5]), default=0)
+        while True:
+            open_ = sorted((r for r, g in passes.items() if g[5] and g[4] == 0
+                            and fast(n_rec[r]) > fast(known)),
+                           key=lambda r: -n_rec[r])  # fmt: skip
+            if not open_:
+                return fast(known)
+            top = np.array(open_[:8], dtype=np.int64)
+            for g in self._integrate(arg, top, False, check=False):
+                passes[g[0]] = (*g[:5], passes[g[0]][5])  # still judged by its kept samples
+                if g[4] == 0:
+                    known = max(known, g[1].size)
+                else:  # diverged in the rest of the pass: out of the FFT's length
+                    passes[g[0]] = (*g[:5], False)
+
+    def _diverged(self, g, arg) -> dict:
+        from ridechaos.integrate._roads import explain_divergence
+
+        r, t, _s, y = g[:4]
+        return {"speed_kmh": float(arg["kmh"][r]), "status": "diverged",
+                "reason": explain_divergence(t, y, self.vehicle)}  # fmt: skip
+
+    def _constraints(self, good, arg) -> dict:
+        """Per pass of ``good``: the figures of the constraints but the MTVV (``_measure``'s)
+        and whether they break one."""
+        from ridechaos.comfort._road import pass_signals
+
+        if not good:
+            return {}
+        veh, lim = self.vehicle, self.limits
+        kk, kmh, v = arg["kk"], arg["kmh"], arg["v"]
+        lens = np.array([g[1].size for g in good])
+        cut = np.concatenate([[0], np.cumsum(lens)])
+        y_all = np.concatenate([g[3] for g in good])
+        s_all = np.concatenate([g[2] + self.offset[kk[g[0]]] for g in good])
+        v_all = np.repeat(v[[g[0] for g in good]], lens)
+        sig = pass_signals(y_all, s_all, v_all, veh, self.joined["search"], lim.seat_offset)
+        peak = np.maximum.reduceat(np.abs(sig["a_body"]), cut[:-1]) / veh.g
+        low = np.minimum.reduceat(sig["ratio"], cut[:-1], axis=0)
+        d = sig["d"]
+        jounce = np.maximum.reduceat(-d, cut[:-1], axis=0) / veh.stop_jounce
+        rebound = np.maximum.reduceat(d, cut[:-1], axis=0) / veh.stop_rebound
+        share = np.maximum(jounce, rebound)
+        stops = veh.has_stops and not lim.allow_stops
+        out = {}
+        for q, g in enumerate(good):
+            fig = {"speed_kmh": float(kmh[g[0]]), "status": "ok",
+                   "peak_body_acceleration_g": float(peak[q]),
+                   "min_load_ratio_front": float(low[q, 0]),
+                   "min_load_ratio_rear": float(low[q, 1]),
+                   "travel_share_front": float(share[q, 0]) if veh.has_stops else None,
+                   "travel_share_rear": float(share[q, 1]) if veh.has_stops else None}  # fmt: skip
+            fails = bool(peak[q] > lim.peak_accel_g or low[q, 0] <= lim.min_load_ratio
+                         or low[q, 1] <= lim.min_load_ratio
+                         or (stops and (share[q, 0] > 1.0 or share[q, 1] > 1.0)))  # fmt: skip
+            out[g[0]] = {"figures": fig, "fails": fails, "a_seat": sig["a_seat"][cut[q]:cut[q + 1]]}
+        return out
+
+    def _mtvv(self, seats, n_fft: int) -> list[float]:
+        """The MTVV of each of the seat's accelerations ``seats`` as ``_measure`` weighs them in
+        a batch whose FFT length is ``n_fft`` (each row's transform is its own)."""
+        import scipy.fft as sfft
+
+        from ridechaos.comfort._iso2631 import weighting
+
+        if not seats:
+            return []
+        fs = float(self.limits.record_rate)
+        lens = [x.size for x in seats]
+        good = seats
+        a = np.zeros((len(good), n_fft))
+        for q in range(len(good)):
+            a[q, : lens[q]] = seats[q]
+        w = weighting(np.fft.rfftfreq(n_fft, d=1.0 / fs), "Wk")
+        aw = sfft.irfft(sfft.rfft(a, axis=1, workers=-1) * w, n=n_fft, axis=1, workers=-1)
+        win = max(1, int(round(fs)))
+        out = []
+        for q in range(len(good)):
+            x = aw[q, : lens[q]]
+            c2 = np.concatenate([[0.0], np.cumsum(x * x)])
+            out.append(float(np.sqrt(np.max(c2[win:] - c2[:-win]) / win)) if x.size > win
+                       else float(np.sqrt(np.mean(x * x))))  # fmt: skip
         return out
 
     def _measure(self, passes, kk, kmh, v, whole) -> dict:
@@ -343,7 +521,7 @@ class _Passes:
 
         veh, lim = self.vehicle, self.limits
         out, good = {}, []
-        for r, t, s, y, status in passes:
+        for r, t, s, y, status, *_ in passes:
             if status != 0:
                 out[r] = {"speed_kmh": float(kmh[r]), "status": "diverged",
                           "reason": explain_divergence(t, y, veh)}  # fmt: skip
@@ -401,7 +579,7 @@ class _Passes:
 
 def crossing_speeds(bumps, vehicle: Vehicle = Vehicle(), limits: CrossingLimits = CrossingLimits(),
                     resolution_kmh: float = 0.5, coarse_kmh: float | None = 2.0, block: int = 6,
-                    autoware=None) -> list[dict]:  # fmt: skip
+                    autoware=None, _reference: bool = False) -> list[dict]:  # fmt: skip
     """The fastest constant speed at which ``vehicle`` crosses each bump within ``limits``.
 
     Parameters
@@ -462,7 +640,7 @@ def crossing_speeds(bumps, vehicle: Vehicle = Vehicle(), limits: CrossingLimits 
     case_list = list(cases)
     n_case = len(case_list)
     grids = [speed_grid(cap, min(limits.v_min_kmh, cap), resolution_kmh) for _, cap in case_list]
-    passes = _Passes(uniq, vehicle, limits)
+    passes = _Passes(uniq, vehicle, limits, reference=_reference)
     seen = [dict() for _ in range(n_case)]  # grid index -> the search's figures
     # each case's queue: the grid indices still to visit, in order
     queue = []
@@ -524,6 +702,13 @@ def crossing_speeds(bumps, vehicle: Vehicle = Vehicle(), limits: CrossingLimits 
                 phase[c] = "fine"
                 if not queue[c]:
                     done[c] = None
+    # the binding constraint is ranked on the full figures of the search pass one grid speed up
+    part = [(c, done[c] - 1) for c in range(n_case)
+            if done[c] is not None and done[c] > 0 and seen[c][done[c] - 1].get("partial")]
+    figs = passes.run([(case_list[c][0], float(grids[c][i])) for c, i in part], whole=False,
+                      n_fft=[seen[c][i]["n_fft"] for c, i in part])  # fmt: skip
+    for (c, i), fig in zip(part, figs, strict=True):
+        seen[c][i] = fig
     # the lowest speed's whole pass for the bumps with no admissible speed
     low = [(c, grids[c].size - 1) for c in range(n_case) if done[c] is None]
     for key, fig in zip(low, passes.run([(case_list[c][0], float(grids[c][i]))

@@ -7,11 +7,20 @@ for each trajectory ``j`` over its own road, row ``road_of[j]`` of a table of pa
 that all the passes of a search run in one parallel call.
 """
 
+import math
+
 import numpy as np
 
 from ridechaos._numba import CONTRACT, nb
-from ridechaos.integrate._path import integrate_one
+from ridechaos.integrate._path import STATUS_DIVERGED, STATUS_OK, integrate_one
 from ridechaos.model import _layout as L
+from ridechaos.model._equations import (
+    accelerations,
+    forces,
+    out_of_range,
+    rk4_step,
+    small_sin_cos,
+)
 
 
 @nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
@@ -45,3 +54,265 @@ def roads_kernel(y0, p, fast, act, roads, road_of, wheelbase, start, v, t_end, d
                                   final[j])  # fmt: skip
         status[j] = st
         n_hist[j] = nh
+
+
+# ``integrate_one``'s helpers at constant speed: its speed profile ``xb = (0, t_end)`` has one
+# interval, so ``ppval`` needs no search of the breaks (the same Horner sums, the same numbers)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _ppval0(xb, c, t):
+    dt = t - xb[0]
+    acc = 0.0
+    for m in range(c.shape[0]):
+        acc = acc * dt + c[m, 0]
+    return acc
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _time_at0(xb, cv, cs, s_target, ta, tb):
+    """``_time_at`` on ``_ppval0``."""
+    t = ta
+    lo, hi = ta, tb
+    for _ in range(60):
+        f = _ppval0(xb, cs, t) - s_target
+        if f < 0.0:
+            lo = t
+        else:
+            hi = t
+        step = f / _ppval0(xb, cv, t)
+        tn = t - step
+        if not (lo < tn < hi):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 1e-15 * (1.0 + abs(t)):
+            return tn
+        t = tn
+    return t
+
+
+@nb.njit(fastmath=CONTRACT, cache=True)
+def _substep0(p, fast, act, y, s, t, h, xb, cv, wheelbase, zf0, slope_f, sf0, zr0, slope_r, sr0):
+    """``_substep`` on ``_ppval0``."""
+    hh = 0.5 * h
+    v1 = _ppval0(xb, cv, t)
+    vm = _ppval0(xb, cv, t + hh)
+    v4 = _ppval0(xb, cv, t + h)
+    s2 = s + hh * v1
+    s3 = s + hh * vm
+    s4 = s + h * vm
+    r = rk4_step(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], h,
+                 zf0 + slope_f * (s - sf0), zf0 + slope_f * (s2 - sf0),
+                 zf0 + slope_f * (s3 - sf0), zf0 + slope_f * (s4 - sf0),
+                 slope_f * v1, slope_f * vm, slope_f * vm, slope_f * v4,
+                 zr0 + slope_r * (s - wheelbase - sr0), zr0 + slope_r * (s2 - wheelbase - sr0),
+                 zr0 + slope_r * (s3 - wheelbase - sr0), zr0 + slope_r * (s4 - wheelbase - sr0),
+                 slope_r * v1, slope_r * vm, slope_r * vm, slope_r * v4)  # fmt: skip
+    return r, s + h / 6.0 * (v1 + 4.0 * vm + v4)
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _stop_sides(p, y0, y2, y4, y6):
+    """``_stop_side`` of the four switches at once (the pitch's sine taken once)."""
+    sth, _ = small_sin_cos(y2)
+    d_f = y0 - p[L.L_F, 0] * sth - y4
+    d_r = y0 + p[L.L_R, 0] * sth - y6
+    return (-d_f > p[L.STOP_JOUNCE, 0], d_f > p[L.STOP_REBOUND, 0],
+            -d_r > p[L.STOP_JOUNCE, 0], d_r > p[L.STOP_REBOUND, 0])  # fmt: skip
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _stop_crossed1(p, y, r):
+    """``_stop_crossed``: True when a step from ``y`` to ``r`` engages or releases a stop."""
+    a = _stop_sides(p, y[0], y[2], y[4], y[6])
+    b = _stop_sides(p, r[0], r[2], r[4], r[6])
+    return a[0] != b[0] or a[1] != b[1] or a[2] != b[2] or a[3] != b[3]
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _after(xs, n, x, j):
+    """The first index ``j`` with ``xs[j] > x`` (``np.searchsorted(xs[:n], x, "right")``),
+    walked from the previous answer ``j``: the axles only move forward, so a step moves it by
+    a knot or two, where the search took ``log2 n`` probes of the whole table."""
+    while j < n and xs[j] <= x:
+        j += 1
+    while j > 0 and xs[j - 1] > x:
+        j -= 1
+    return j
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _piece_at(xs, zs, n, s, j):
+    """``road_piece`` of a profile (``_profile_piece``) for ``j = searchsorted(xs, s, "right")``."""
+    i = j - 1
+    if i < 0:
+        return zs[0], 0.0, s
+    if i >= n - 1:
+        return zs[n - 1], 0.0, s
+    return zs[i], (zs[i + 1] - zs[i]) / (xs[i + 1] - xs[i]), xs[i]
+
+
+@nb.njit(fastmath=CONTRACT, cache=True)
+def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, tol, rec_every,
+               hist_t, hist_s, hist_v, hist_y, final, check, lim):  # fmt: skip
+    """``integrate_one`` at constant speed without sections, for a profile road
+    (``RoadProfile.pack()``), with two differences that leave every step's numbers as they are:
+
+    - the road's knots are found by running indices (``_after``), not by searching the table;
+    - with ``check``, the pass stops at the first recorded sample that breaks a constraint
+      plainly (by more than a relative 1e-7: the caller judges the samples kept with ``ride``'s
+      own measures, and a pass that has failed cannot pass again). ``lim``: the limit on
+      ``|x_b''|`` (m/s^2), the smallest load ratio, 1.0 to check the stops' travel, the static
+      tyre loads (2, N), 1.0 for the preloaded law (tyre forces are the loads).
+
+    Returns ``(status, n_history, stopped)``."""
+    n = int(road[1])
+    xs = road[2:2 + n]
+    zs = road[2 + n:2 + 2 * n]
+    y = np.empty(L.N_STATE)
+    for q in range(L.N_STATE):
+        y[q] = y0[q]
+    s = start
+    t = 0.0
+    n_steps = int(math.ceil(t_end / dt - 1e-9))
+    n_hist = 0
+    status = STATUS_OK
+    stopped = False
+    jf = _after(xs, n, s + tol, 0)
+    jr = _after(xs, n, (s - wheelbase) + tol, 0)
+    kf = 0
+    kr = 0
+    if rec_every > 0 and n_hist < hist_t.shape[0]:
+        hist_t[0] = 0.0
+        hist_s[0] = s
+        hist_v[0] = _ppval0(xb, cv, 0.0)
+        for q in range(L.N_STATE):
+            hist_y[0, q] = y[q]
+        n_hist = 1
+    for i in range(n_steps):
+        t_target = min((i + 1) * dt, t_end)
+        while t < t_target:
+            s_target = start + _ppval0(xb, cs, t_target)
+            jf = _after(xs, n, s + tol, jf)
+            cf = xs[jf] if jf < n else math.inf
+            jr = _after(xs, n, (s - wheelbase) + tol, jr)
+            cr = xs[jr] if jr < n else math.inf
+            cr += wheelbase
+            c = min(cf, cr)
+            hit = False
+            if c < s_target - tol:
+                t_new = _time_at0(xb, cv, cs, c - start, t, t_target)
+                hit = True
+            elif c <= s_target + tol:
+                t_new = t_target
+                hit = True
+            else:
+                t_new = t_target
+            h = t_new - t
+            s_mid = 0.5 * (s + (c if hit else s_target))
+            kf = _after(xs, n, s_mid, kf)
+            zf0, slope_f, sf0 = _piece_at(xs, zs, n, s_mid, kf)
+            kr = _after(xs, n, s_mid - wheelbase, kr)
+            zr0, slope_r, sr0 = _piece_at(xs, zs, n, s_mid - wheelbase, kr)
+            r, s_new = _substep0(p, fast, act, y, s, t, h, xb, cv, wheelbase,
+                                zf0, slope_f, sf0, zr0, slope_r, sr0)  # fmt: skip
+            if act and _stop_crossed1(p, y, r):
+                lo, hi = 0.0, 1.0
+                for _ in range(48):
+                    mid = 0.5 * (lo + hi)
+                    rm, _ = _substep0(p, fast, act, y, s, t, mid * h, xb, cv, wheelbase,
+                                     zf0, slope_f, sf0, zr0, slope_r, sr0)  # fmt: skip
+                    if _stop_crossed1(p, y, rm):
+                        hi = mid
+                    else:
+                        lo = mid
+                if hi < 1.0:
+                    h = hi * h
+                    r, s_new = _substep0(p, fast, act, y, s, t, h, xb, cv, wheelbase,
+                                        zf0, slope_f, sf0, zr0, slope_r, sr0)  # fmt: skip
+                    t_new = t + h
+                    hit = False
+            for q in range(L.N_STATE):
+                y[q] = r[q]
+            s = s_new
+            t = t_new
+            if hit:
+                s = c
+        if out_of_range(p, 0, y[0], y[2], y[4], y[6]):
+            status = STATUS_DIVERGED
+            break
+        if rec_every > 0 and (i + 1) % rec_every == 0 and n_hist < hist_t.shape[0]:
+            vt = _ppval0(xb, cv, t)
+            hist_t[n_hist] = t
+            hist_s[n_hist] = s
+            hist_v[n_hist] = vt
+            for q in range(L.N_STATE):
+                hist_y[n_hist, q] = y[q]
+            n_hist += 1
+            if check and _breaks(p, fast, act, y, s, vt, xs, zs, n, wheelbase, lim):
+                stopped = True
+                break
+    for q in range(L.N_STATE):
+        final[q] = y[q] if status == STATUS_OK else np.nan
+    return status, n_hist, stopped
+
+
+@nb.njit(fastmath=CONTRACT, cache=True)
+def _breaks(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim):
+    """True when the state at front-axle position ``s`` breaks a constraint by more than a
+    relative 1e-7 (``search_one``'s ``lim``)."""
+    margin = 1e-7
+    j = _after(xs, n, s, 0)
+    z0, slope, s0 = _piece_at(xs, zs, n, s, j)
+    zf = z0 + slope * (s - s0)
+    zfd = slope * v
+    j = _after(xs, n, s - wheelbase, j)
+    z0, slope, s0 = _piece_at(xs, zs, n, s - wheelbase, j)
+    zr = z0 + slope * (s - wheelbase - s0)
+    zrd = slope * v
+    f_f, f_r, pt_f, pt_r, sth, cth = forces(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4],
+                                            y[5], y[6], y[7], zf, zfd, zr, zrd)  # fmt: skip
+    a = accelerations(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7],
+                      zf, zfd, zr, zrd)  # fmt: skip
+    if abs(a[0]) > lim[0] * (1.0 + margin):
+        return True
+    pre = lim[5] != 0.0
+    load_f = pt_f if pre else pt_f + lim[3]
+    load_r = pt_r if pre else pt_r + lim[4]
+    if load_f / lim[3] <= lim[1] - margin or load_r / lim[4] <= lim[1] - margin:
+        return True
+    if lim[2] != 0.0:
+        d_f = y[0] - p[L.L_F, 0] * math.sin(y[2]) - y[4]
+        d_r = y[0] + p[L.L_R, 0] * math.sin(y[2]) - y[6]
+        jou = p[L.STOP_JOUNCE, 0]
+        reb = p[L.STOP_REBOUND, 0]
+        top = 1.0 + margin
+        if -d_f / jou > top or d_f / reb > top or -d_r / jou > top or d_r / reb > top:
+            return True
+    return False
+
+
+@nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
+def search_kernel(y0, p, fast, act, roads, road_of, wheelbase, start, v, t_end, dt, tol,
+                  rec_every, hist_t, hist_s, hist_v, hist_y, n_hist, final, status, check, lim,
+                  stopped):  # fmt: skip
+    """``roads_kernel`` on ``search_one`` (profile roads only): the same passes, the same
+    numbers, and with ``check`` each pass stopped at its first sample that plainly breaks a
+    constraint (``stopped[j]`` 1 then)."""
+    m_total = v.shape[0]
+    for j in nb.prange(m_total):
+        pj = np.empty((L.N_PARAM, 1))
+        for q in range(L.N_PARAM):
+            pj[q, 0] = p[j, q]
+        xb = np.empty(2)
+        xb[0] = 0.0
+        xb[1] = t_end[j]
+        cv = np.empty((1, 1))
+        cv[0, 0] = v[j]
+        cs = np.empty((2, 1))
+        cs[0, 0] = v[j]
+        cs[1, 0] = 0.0
+        st, nh, cut = search_one(y0[j], pj, fast, act, roads[road_of[j]], wheelbase, start[j],
+                                 xb, cv, cs, t_end[j], dt[j], tol[j], rec_every[j], hist_t[j],
+                                 hist_s[j], hist_v[j], hist_y[j], final[j], check,
+                                 lim)  # fmt: skip
+        status[j] = st
+        n_hist[j] = nh
+        stopped[j] = 1 if cut else 0
