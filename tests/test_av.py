@@ -235,3 +235,39 @@ def test_the_binding_constraint_is_the_most_broken_one():
     assert [f["name"] for f in failures(fig, lim)] == ["travel_share_rear",
                                                         "peak_body_acceleration_g"]
     assert failures({**fig, "peak_body_acceleration_g": 0.1, "travel_share_rear": 0.9}, lim) == []
+
+
+# bumps and limits under which each kind of constraint binds somewhere: the comfort limit, the
+# body's acceleration, the tyre load (front and rear), the speed cap, and none admissible
+REFERENCE_CASES = [
+    (CAR, CrossingLimits(),
+     [BumpSpec("cosine", 0.0631, 2.004, "cosine", speed_limit_kmh=20.4),
+      BumpSpec("short-tall", 0.1008, 0.385, "trapezoid"),
+      BumpSpec("low-round", 0.0432, 3.813, "circular")]),
+    (CAR, CrossingLimits(peak_accel_g=0.12, min_load_ratio=0.55, max_mtvv=5.0),
+     [BumpSpec("round-top", 0.075, 3.7, "circular"), BumpSpec("short", 0.06, 0.5, "trapezoid"),
+      BumpSpec("table", 0.075, 6.0, "flat-top")]),
+    (CAR, CrossingLimits(peak_accel_g=2.0, min_load_ratio=0.75, max_mtvv=5.0),
+     [BumpSpec("round-top", 0.075, 3.7, "circular"), BumpSpec("table", 0.075, 6.0, "flat-top")]),
+    (PAPER, CrossingLimits(v_max_kmh=40.0), [BumpSpec("round-top", 0.075, 3.7, "circular")]),
+]  # fmt: skip
+
+
+def test_the_fast_search_answers_as_the_reference_search():
+    """The search's kernel stops passes at their first broken constraint and judges them on its
+    own figures away from the limits; the reference path (``_reference``: ``roads_kernel``, every
+    pass whole, ``_measure``) must give the same speeds, bindings, figures and scans."""
+    names = set()
+    for vehicle, lim, bumps in REFERENCE_CASES:
+        fast = crossing_speeds(bumps, vehicle, lim)
+        ref = crossing_speeds(bumps, vehicle, lim, _reference=True)
+        for f, r in zip(fast, ref, strict=True):
+            assert f["speed_kmh"] == r["speed_kmh"], f["id"]
+            assert f["binding"] == r["binding"], f["id"]
+            assert f["figures"] == r["figures"], f["id"]
+            assert f["search"] == r["search"], f["id"]
+            names.add((r["binding"]["name"], r["speed_kmh"] is None))
+    # the cases reach every kind of verdict (else the comparison could not fail where it matters)
+    assert {n for n, _ in names} >= {"mtvv_seat", "speed_limit", "peak_body_acceleration_g",
+                                     "min_load_ratio_front", "min_load_ratio_rear"}
+    assert any(none for _, none in names)

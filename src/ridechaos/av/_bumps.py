@@ -240,7 +240,8 @@ class _Passes:
         self.lim = np.array([limits.peak_accel_g * vehicle.g, limits.min_load_ratio,
                              1.0 if vehicle.has_stops and not limits.allow_stops else 0.0,
                              w_f + vehicle.m_f * vehicle.g, w_r + vehicle.m_r * vehicle.g,
-                             1.0 if vehicle.force_law == "preloaded" else 0.0])  # fmt: skip
+                             1.0 if vehicle.force_law == "preloaded" else 0.0,
+                             limits.seat_offset])  # fmt: skip
         # every road laid along one for the model's outputs (one call for a whole batch)
         reach = vehicle.wheelbase + kmh_to_ms(limits.v_max_kmh) * limits.settle + 10.0
         self.pitch = max(r.end for r in self.roads) + reach + 10.0
@@ -342,6 +343,8 @@ class _Passes:
         final = np.full((c, 8), np.nan)
         status = np.zeros(c, dtype=np.int8)
         stopped = np.zeros(c, dtype=np.int8)
+        seat = np.empty((c, n) if check else (c, 1))
+        ext = np.tile([0.0, np.inf, np.inf, -np.inf, -np.inf, -np.inf, -np.inf], (c, 1))
         p = np.ascontiguousarray(np.repeat(self.p1, c, axis=0))
         table = self.tables["whole" if whole else "search"]
         common = (np.zeros((c, 8)), p, self.fast, self.act, table,
@@ -353,7 +356,7 @@ class _Passes:
             if self.reference:
                 roads_kernel(*common)
             else:
-                search_kernel(*common, check, self.lim, stopped)
+                search_kernel(*common, check, self.lim, stopped, seat, ext)
         passes = []
         for q, r in enumerate(idx):
             nq = int(nh[q])
@@ -364,44 +367,75 @@ class _Passes:
                 t = np.concatenate([tp, t + k0[r] * dtr])
                 s = np.concatenate([self.roads[int(kk[r])].start + v[r] * tp, s])
                 y = np.concatenate([np.zeros((int(k0[r]), 8)), y])
-            passes.append((int(r), t, s, y, int(status[q]), bool(stopped[q])))
+            passes.append((int(r), t, s, y, int(status[q]), bool(stopped[q]),
+                           seat[q, :nq] if check else None, ext[q]))  # fmt: skip
         return passes
 
     def _search(self, arg, idx) -> dict:
-        """The search's figures of one batch ``idx`` (``_measure``'s, to the last bit, where they
-        decide anything).
+        """The search's verdicts on one batch ``idx``: ``_measure``'s, where they decide anything.
 
-        Each pass stops at its first sample that plainly breaks a constraint other than the MTVV
-        (a maximum or minimum over the samples kept cannot come back within its limit over the
-        rest); those samples, judged by ``ride``'s measures, decide it: failed, its figures
-        partial. The MTVV is weighted only for the passes that break nothing else, by the one
-        FFT length ``_measure`` gives the whole batch (twice its longest pass that did not
-        diverge); where the stopped passes leave that length open, the longest of them are run
-        whole until it is known."""
+        The kernel gives each pass's constraint signals (``search_kernel``: ``pass_signals``'s
+        to rounding) and stops it at its first sample that breaks a constraint other than the
+        MTVV by more than ``BAND`` (a maximum or minimum over the samples kept cannot come back
+        within its limit). A pass is judged on those figures where each constraint lies outside
+        the band around its limit, else on ``ride``'s measures (``_constraints``); the MTVV is
+        weighted only for passes that break nothing else, by the FFT length ``_measure`` gives
+        the whole batch (``_fft_length``). Figures judged so are ``partial`` (right on which
+        side of each limit they lie, not to the last bit): ``crossing_speeds`` takes the
+        figures it reports from a full evaluation (``_complete``)."""
+        from ridechaos.av._kernel import BAND
+
+        veh, lim = self.vehicle, self.limits
+        stops = veh.has_stops and not lim.allow_stops
         passes = {g[0]: g for g in self._integrate(arg, idx, False, check=True)}
-        figs = self._constraints([g for g in passes.values() if g[4] == 0], arg)
-        # a stop the measures do not confirm (not expected: the kernel stops only past a
-        # margin) is undone: that pass is run whole
-        redo = np.array([r for r, g in passes.items() if g[5] and not figs[r]["fails"]],
-                        dtype=np.int64)  # fmt: skip
-        if redo.size:
-            again = self._integrate(arg, redo, False, check=False)
-            passes.update({g[0]: g for g in again})
-            figs.update(self._constraints([g for g in again if g[4] == 0], arg))
         n_fft = self._fft_length(arg, passes)
-        out = {}
-        need = []
+        out, near, weigh = {}, [], []
         for r, g in passes.items():
             if g[4] != 0:
                 out[r] = self._diverged(g, arg)
-            elif figs[r]["fails"]:
-                out[r] = {**figs[r]["figures"], "mtvv_seat": None, "partial": True,
-                          "n_fft": n_fft}  # fmt: skip
+                continue
+            e = g[7]
+            share = (max(e[3] / veh.stop_jounce, e[5] / veh.stop_rebound),
+                     max(e[4] / veh.stop_jounce, e[6] / veh.stop_rebound))  # fmt: skip
+            fig = {"speed_kmh": float(arg["kmh"][r]), "status": "ok",
+                   "peak_body_acceleration_g": float(e[0] / veh.g),
+                   "min_load_ratio_front": float(e[1] + lim.min_load_ratio),
+                   "min_load_ratio_rear": float(e[2] + lim.min_load_ratio),
+                   "travel_share_front": float(share[0]) if veh.has_stops else None,
+                   "travel_share_rear": float(share[1]) if veh.has_stops else None,
+                   "mtvv_seat": None, "partial": True, "n_fft": n_fft}  # fmt: skip
+            marks = [e[0] / self.lim[0] - 1.0, -e[1], -e[2]]
+            if stops:
+                marks += [share[0] - 1.0, share[1] - 1.0]
+            if max(marks) > BAND:
+                out[r] = fig  # broken plainly
+            elif g[5] or max(marks) >= -BAND:
+                near.append(g)  # (a stopped pass is broken plainly: kept for safety)
             else:
-                need.append(g)
-        seats = [figs[g[0]]["a_seat"] for g in need]
-        for g, mtvv in zip(need, self._mtvv(seats, n_fft), strict=True):
-            out[g[0]] = {**figs[g[0]]["figures"], "mtvv_seat": mtvv}
+                weigh.append((g, fig))
+        for (g, fig), mtvv in zip(weigh, self._mtvv([g[6] for g, _ in weigh], n_fft),
+                                  strict=True):  # fmt: skip
+            if abs(mtvv / lim.max_mtvv - 1.0) > BAND:
+                out[g[0]] = {**fig, "mtvv_seat": mtvv}
+            else:
+                near.append(g)
+        if near:
+            redo = np.array([g[0] for g in near], dtype=np.int64)
+            full = self._integrate(arg, redo, False, check=False)  # (stopped ones whole)
+            figs = self._constraints([g for g in full if g[4] == 0], arg)
+            seats = []
+            for g in full:
+                r = g[0]
+                if g[4] != 0:
+                    out[r] = self._diverged(g, arg)
+                elif figs[r]["fails"]:
+                    out[r] = {**figs[r]["figures"], "mtvv_seat": None, "partial": True,
+                              "n_fft": n_fft}  # fmt: skip
+                else:
+                    seats.append(r)
+            for r, mtvv in zip(seats, self._mtvv([figs[r]["a_seat"] for r in seats], n_fft),
+                               strict=True):  # fmt: skip
+                out[r] = {**figs[r]["figures"], "mtvv_seat": mtvv}
         return out
 
     def _complete(self, arg, idx, n_fft) -> dict:
@@ -420,8 +454,8 @@ class _Passes:
 
     def _fft_length(self, arg, passes) -> int:
         """``_measure``'s FFT length for a batch of search passes: ``next_fast_len`` of twice
-        the longest pass that did not diverge, the stopped passes (whose end is unknown) run
-        whole, longest first, while they could change it."""
+        the longest pass that did not diverge. The stopped passes (whose end is unknown) that
+        could set it are run whole, longest first, until it is known."""
         import scipy.fft as sfft
 
         def fast(n):
@@ -429,19 +463,16 @@ class _Passes:
 
         n_rec = arg["n_rec"]
         known = max((g[1].size for g in passes.values() if g[4] == 0 and not g[5]), default=0)
+        open_ = sorted((r for r, g in passes.items() if g[5] and g[4] == 0),
+                       key=lambda r: -n_rec[r])  # fmt: skip
         while True:
-            open_ = sorted((r for r, g in passes.items() if g[5] and g[4] == 0
-                            and fast(n_rec[r]) > fast(known)),
-                           key=lambda r: -n_rec[r])  # fmt: skip
+            open_ = [r for r in open_ if fast(n_rec[r]) > fast(known)]
             if not open_:
                 return fast(known)
-            top = np.array(open_[:8], dtype=np.int64)
+            top, open_ = np.array(open_[:8], dtype=np.int64), open_[8:]
             for g in self._integrate(arg, top, False, check=False):
-                passes[g[0]] = (*g[:5], passes[g[0]][5])  # still judged by its kept samples
                 if g[4] == 0:
                     known = max(known, g[1].size)
-                else:  # diverged in the rest of the pass: out of the FFT's length
-                    passes[g[0]] = (*g[:5], False)
 
     def _diverged(self, g, arg) -> dict:
         from ridechaos.integrate._roads import explain_divergence

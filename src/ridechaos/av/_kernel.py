@@ -13,6 +13,7 @@ import numpy as np
 
 from ridechaos._numba import CONTRACT, nb
 from ridechaos.integrate._path import STATUS_DIVERGED, STATUS_OK, integrate_one
+from ridechaos.integrate._strobe import _paired
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import (
     accelerations,
@@ -151,16 +152,17 @@ def _piece_at(xs, zs, n, s, j):
 
 @nb.njit(fastmath=CONTRACT, cache=True)
 def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, tol, rec_every,
-               hist_t, hist_s, hist_v, hist_y, final, check, lim):  # fmt: skip
+               hist_t, hist_s, hist_v, hist_y, final, check, lim, seat, ext):  # fmt: skip
     """``integrate_one`` at constant speed without sections, for a profile road
-    (``RoadProfile.pack()``), with two differences that leave every step's numbers as they are:
+    (``RoadProfile.pack()``): every step's numbers are ``integrate_one``'s (its helpers without
+    the search of the speed profile's one interval, the road's knots found by running indices).
 
-    - the road's knots are found by running indices (``_after``), not by searching the table;
-    - with ``check``, the pass stops at the first recorded sample that breaks a constraint
-      plainly (by more than a relative 1e-7: the caller judges the samples kept with ``ride``'s
-      own measures, and a pass that has failed cannot pass again). ``lim``: the limit on
-      ``|x_b''|`` (m/s^2), the smallest load ratio, 1.0 to check the stops' travel, the static
-      tyre loads (2, N), 1.0 for the preloaded law (tyre forces are the loads).
+    With ``check``, every recorded sample's constraint signals (``_sample``) go to ``seat`` (the
+    seat's acceleration, m/s^2) and the running extremes ``ext`` (7,), and the pass stops at the
+    first sample past which a constraint is broken by more than ``BAND`` (a maximum or minimum
+    over the samples cannot come back within its limit). ``lim``: the limit on ``|x_b''|``
+    (m/s^2), the smallest load ratio, 1.0 to check the stops' travel, the static tyre loads
+    (2, N), 1.0 for the preloaded law (tyre forces are the loads), the seat's offset (m).
 
     Returns ``(status, n_history, stopped)``."""
     n = int(road[1])
@@ -186,6 +188,8 @@ def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, 
         for q in range(L.N_STATE):
             hist_y[0, q] = y[q]
         n_hist = 1
+        if check:
+            seat[0] = _sample(p, fast, act, y, s, hist_v[0], xs, zs, n, wheelbase, lim, ext)
     for i in range(n_steps):
         t_target = min((i + 1) * dt, t_end)
         while t < t_target:
@@ -246,19 +250,32 @@ def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, 
             for q in range(L.N_STATE):
                 hist_y[n_hist, q] = y[q]
             n_hist += 1
-            if check and _breaks(p, fast, act, y, s, vt, xs, zs, n, wheelbase, lim):
-                stopped = True
-                break
+            if check:
+                seat[n_hist - 1] = _sample(p, fast, act, y, s, vt, xs, zs, n, wheelbase, lim,
+                                           ext)  # fmt: skip
+                if _broken(p, ext, lim):
+                    stopped = True
+                    break
     for q in range(L.N_STATE):
         final[q] = y[q] if status == STATUS_OK else np.nan
     return status, n_hist, stopped
 
 
+# the band within which the kernel's own figures leave a constraint to ``ride``'s measures
+# (theirs differ in the last bits: road heights on the roads laid end to end, libm's sine)
+BAND = 1e-6
+
+
 @nb.njit(fastmath=CONTRACT, cache=True)
-def _breaks(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim):
-    """True when the state at front-axle position ``s`` breaks a constraint by more than a
-    relative 1e-7 (``search_one``'s ``lim``)."""
-    margin = 1e-7
+def _sample(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim, ext):
+    """The constraints' signals at one recorded sample (``pass_signals``'s, to rounding),
+    folded into the pass's running extremes ``ext``; returns the seat's acceleration.
+
+    ``ext``: the largest ``|x_b''|`` (m/s^2); per axle the smallest load margin (the load
+    ratio less its limit; with unilateral tyres also the tyre's compression times its
+    stiffness over the static load: the ratio is 0 where the tyre leaves the road, so a
+    margin at or below 0 is a broken limit either way); per axle the largest compression
+    and extension of the suspension (m)."""
     j = _after(xs, n, s, 0)
     z0, slope, s0 = _piece_at(xs, zs, n, s, j)
     zf = z0 + slope * (s - s0)
@@ -267,24 +284,40 @@ def _breaks(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim):
     z0, slope, s0 = _piece_at(xs, zs, n, s - wheelbase, j)
     zr = z0 + slope * (s - wheelbase - s0)
     zrd = slope * v
-    f_f, f_r, pt_f, pt_r, sth, cth = forces(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4],
-                                            y[5], y[6], y[7], zf, zfd, zr, zrd)  # fmt: skip
+    _f_f, _f_r, pt_f, pt_r, _sth, _cth = forces(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4],
+                                                y[5], y[6], y[7], zf, zfd, zr, zrd)  # fmt: skip
     a = accelerations(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7],
                       zf, zfd, zr, zrd)  # fmt: skip
-    if abs(a[0]) > lim[0] * (1.0 + margin):
-        return True
+    ext[0] = max(ext[0], abs(a[0]))
     pre = lim[5] != 0.0
-    load_f = pt_f if pre else pt_f + lim[3]
-    load_r = pt_r if pre else pt_r + lim[4]
-    if load_f / lim[3] <= lim[1] - margin or load_r / lim[4] <= lim[1] - margin:
+    m_f = (pt_f if pre else pt_f + lim[3]) / lim[3] - lim[1]
+    m_r = (pt_r if pre else pt_r + lim[4]) / lim[4] - lim[1]
+    if pre and p[L.UNILATERAL, 0] > 0.0:
+        m_f = min(m_f, p[L.K_F1, 0] * (p[L.T_F, 0] - (y[4] - zf)) / lim[3])
+        m_r = min(m_r, p[L.K_R1, 0] * (p[L.T_R, 0] - (y[6] - zr)) / lim[4])
+    ext[1] = min(ext[1], m_f)
+    ext[2] = min(ext[2], m_r)
+    sth = math.sin(y[2])
+    d_f = y[0] - p[L.L_F, 0] * sth - y[4]
+    d_r = y[0] + p[L.L_R, 0] * sth - y[6]
+    ext[3] = max(ext[3], -d_f)
+    ext[4] = max(ext[4], -d_r)
+    ext[5] = max(ext[5], d_f)
+    ext[6] = max(ext[6], d_r)
+    return a[0] - lim[6] * (math.cos(y[2]) * a[1] - sth * y[3] * y[3])
+
+
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
+def _broken(p, ext, lim):
+    """True when the extremes ``ext`` break a constraint by more than ``BAND``."""
+    if ext[0] > lim[0] * (1.0 + BAND) or ext[1] < -BAND or ext[2] < -BAND:
         return True
     if lim[2] != 0.0:
-        d_f = y[0] - p[L.L_F, 0] * math.sin(y[2]) - y[4]
-        d_r = y[0] + p[L.L_R, 0] * math.sin(y[2]) - y[6]
+        top = 1.0 + BAND
         jou = p[L.STOP_JOUNCE, 0]
         reb = p[L.STOP_REBOUND, 0]
-        top = 1.0 + margin
-        if -d_f / jou > top or d_f / reb > top or -d_r / jou > top or d_r / reb > top:
+        if (ext[3] / jou > top or ext[4] / jou > top or ext[5] / reb > top
+                or ext[6] / reb > top):  # fmt: skip
             return True
     return False
 
@@ -292,12 +325,15 @@ def _breaks(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim):
 @nb.njit(fastmath=CONTRACT, parallel=True, cache=True)
 def search_kernel(y0, p, fast, act, roads, road_of, wheelbase, start, v, t_end, dt, tol,
                   rec_every, hist_t, hist_s, hist_v, hist_y, n_hist, final, status, check, lim,
-                  stopped):  # fmt: skip
+                  stopped, seat, ext):  # fmt: skip
     """``roads_kernel`` on ``search_one`` (profile roads only): the same passes, the same
-    numbers, and with ``check`` each pass stopped at its first sample that plainly breaks a
-    constraint (``stopped[j]`` 1 then)."""
+    numbers; with ``check`` each pass's constraint signals into ``seat[j]`` and ``ext[j]`` and the
+    pass stopped at its first sample that plainly breaks a constraint (``stopped[j]`` 1 then).
+    The passes come sorted by length, so they are taken paired (``_paired``: 0, M-1, 1, M-2,
+    ...): each thread's share holds short and long alike."""
     m_total = v.shape[0]
-    for j in nb.prange(m_total):
+    for i in nb.prange(m_total):
+        j = _paired(i, m_total)
         pj = np.empty((L.N_PARAM, 1))
         for q in range(L.N_PARAM):
             pj[q, 0] = p[j, q]
@@ -312,7 +348,7 @@ def search_kernel(y0, p, fast, act, roads, road_of, wheelbase, start, v, t_end, 
         st, nh, cut = search_one(y0[j], pj, fast, act, roads[road_of[j]], wheelbase, start[j],
                                  xb, cv, cs, t_end[j], dt[j], tol[j], rec_every[j], hist_t[j],
                                  hist_s[j], hist_v[j], hist_y[j], final[j], check,
-                                 lim)  # fmt: skip
+                                 lim, seat[j], ext[j])  # fmt: skip
         status[j] = st
         n_hist[j] = nh
         stopped[j] = 1 if cut else 0
