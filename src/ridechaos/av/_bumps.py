@@ -236,6 +236,7 @@ class _Passes:
         # ``reference``: every pass on ``roads_kernel`` and judged whole (``_measure``), the
         # search as it was first written, which the tests hold the fast search to
         self.reference = reference
+        self._weights = {}  # the Wk weighting at each FFT length met
         w_f, w_r = vehicle.static_loads
         self.lim = np.array([limits.peak_accel_g * vehicle.g, limits.min_load_ratio,
                              1.0 if vehicle.has_stops and not limits.allow_stops else 0.0,
@@ -442,14 +443,16 @@ class _Passes:
         """The full search figures of passes ``idx``, their MTVV at the FFT lengths given."""
         passes = self._integrate(arg, idx, False, check=False)
         figs = self._constraints([g for g in passes if g[4] == 0], arg)
-        out = {}
+        out, by_length = {}, {}
         for g in passes:
-            r = g[0]
             if g[4] != 0:
-                out[r] = self._diverged(g, arg)
+                out[g[0]] = self._diverged(g, arg)
             else:
-                out[r] = {**figs[r]["figures"],
-                          "mtvv_seat": self._mtvv([figs[r]["a_seat"]], int(n_fft[r]))[0]}
+                by_length.setdefault(int(n_fft[g[0]]), []).append(g[0])
+        for n, rows in by_length.items():
+            for r, mtvv in zip(rows, self._mtvv([figs[r]["a_seat"] for r in rows], n),
+                               strict=True):  # fmt: skip
+                out[r] = {**figs[r]["figures"], "mtvv_seat": mtvv}
         return out
 
     def _fft_length(self, arg, passes) -> int:
@@ -532,7 +535,9 @@ class _Passes:
         a = np.zeros((len(good), n_fft))
         for q in range(len(good)):
             a[q, : lens[q]] = seats[q]
-        w = weighting(np.fft.rfftfreq(n_fft, d=1.0 / fs), "Wk")
+        w = self._weights.get(n_fft)
+        if w is None:
+            w = self._weights[n_fft] = weighting(np.fft.rfftfreq(n_fft, d=1.0 / fs), "Wk")
         aw = sfft.irfft(sfft.rfft(a, axis=1, workers=-1) * w, n=n_fft, axis=1, workers=-1)
         win = max(1, int(round(fs)))
         out = []

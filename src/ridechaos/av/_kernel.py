@@ -16,7 +16,7 @@ from ridechaos.integrate._path import STATUS_DIVERGED, STATUS_OK, integrate_one
 from ridechaos.integrate._strobe import _paired
 from ridechaos.model import _layout as L
 from ridechaos.model._equations import (
-    accelerations,
+    _newton_euler,
     forces,
     out_of_range,
     rk4_step,
@@ -181,6 +181,8 @@ def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, 
     jr = _after(xs, n, (s - wheelbase) + tol, 0)
     kf = 0
     kr = 0
+    uf = 0
+    ur = 0
     if rec_every > 0 and n_hist < hist_t.shape[0]:
         hist_t[0] = 0.0
         hist_s[0] = s
@@ -189,7 +191,8 @@ def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, 
             hist_y[0, q] = y[q]
         n_hist = 1
         if check:
-            seat[0] = _sample(p, fast, act, y, s, hist_v[0], xs, zs, n, wheelbase, lim, ext)
+            seat[0], uf, ur = _sample(p, fast, act, y, s, hist_v[0], xs, zs, n, wheelbase, lim,
+                                      ext, uf, ur)  # fmt: skip
     for i in range(n_steps):
         t_target = min((i + 1) * dt, t_end)
         while t < t_target:
@@ -251,8 +254,8 @@ def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, 
                 hist_y[n_hist, q] = y[q]
             n_hist += 1
             if check:
-                seat[n_hist - 1] = _sample(p, fast, act, y, s, vt, xs, zs, n, wheelbase, lim,
-                                           ext)  # fmt: skip
+                seat[n_hist - 1], uf, ur = _sample(p, fast, act, y, s, vt, xs, zs, n, wheelbase,
+                                                   lim, ext, uf, ur)  # fmt: skip
                 if _broken(p, ext, lim):
                     stopped = True
                     break
@@ -267,27 +270,28 @@ BAND = 1e-6
 
 
 @nb.njit(fastmath=CONTRACT, cache=True)
-def _sample(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim, ext):
-    """The constraints' signals at one recorded sample (``pass_signals``'s, to rounding),
+def _sample(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim, ext, jf, jr):
+    """The constraints' signals at one recorded sample (``pass_signals``'s to rounding: the
+    sine and cosine are the model's series),
     folded into the pass's running extremes ``ext``; returns the seat's acceleration.
 
     ``ext``: the largest ``|x_b''|`` (m/s^2); per axle the smallest load margin (the load
     ratio less its limit; with unilateral tyres also the tyre's compression times its
     stiffness over the static load: the ratio is 0 where the tyre leaves the road, so a
     margin at or below 0 is a broken limit either way); per axle the largest compression
-    and extension of the suspension (m)."""
-    j = _after(xs, n, s, 0)
-    z0, slope, s0 = _piece_at(xs, zs, n, s, j)
+    and extension of the suspension (m). ``jf, jr``: the running indices of the axles' knots
+    (``_after``), returned moved on with the seat's acceleration."""
+    jf = _after(xs, n, s, jf)
+    z0, slope, s0 = _piece_at(xs, zs, n, s, jf)
     zf = z0 + slope * (s - s0)
     zfd = slope * v
-    j = _after(xs, n, s - wheelbase, j)
-    z0, slope, s0 = _piece_at(xs, zs, n, s - wheelbase, j)
+    jr = _after(xs, n, s - wheelbase, jr)
+    z0, slope, s0 = _piece_at(xs, zs, n, s - wheelbase, jr)
     zr = z0 + slope * (s - wheelbase - s0)
     zrd = slope * v
-    _f_f, _f_r, pt_f, pt_r, _sth, _cth = forces(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4],
-                                                y[5], y[6], y[7], zf, zfd, zr, zrd)  # fmt: skip
-    a = accelerations(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7],
-                      zf, zfd, zr, zrd)  # fmt: skip
+    f_f, f_r, pt_f, pt_r, sth, cth = forces(p, 0, fast, act, y[0], y[1], y[2], y[3], y[4], y[5],
+                                            y[6], y[7], zf, zfd, zr, zrd)  # fmt: skip
+    a = _newton_euler(p, 0, f_f, f_r, pt_f, pt_r, cth, p[L.G, 0])
     ext[0] = max(ext[0], abs(a[0]))
     pre = lim[5] != 0.0
     m_f = (pt_f if pre else pt_f + lim[3]) / lim[3] - lim[1]
@@ -297,14 +301,13 @@ def _sample(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim, ext):
         m_r = min(m_r, p[L.K_R1, 0] * (p[L.T_R, 0] - (y[6] - zr)) / lim[4])
     ext[1] = min(ext[1], m_f)
     ext[2] = min(ext[2], m_r)
-    sth = math.sin(y[2])
     d_f = y[0] - p[L.L_F, 0] * sth - y[4]
     d_r = y[0] + p[L.L_R, 0] * sth - y[6]
     ext[3] = max(ext[3], -d_f)
     ext[4] = max(ext[4], -d_r)
     ext[5] = max(ext[5], d_f)
     ext[6] = max(ext[6], d_r)
-    return a[0] - lim[6] * (math.cos(y[2]) * a[1] - sth * y[3] * y[3])
+    return a[0] - lim[6] * (cth * a[1] - sth * y[3] * y[3]), jf, jr
 
 
 @nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
