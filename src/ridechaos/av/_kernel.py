@@ -269,7 +269,7 @@ def search_one(y0, p, fast, act, road, wheelbase, start, xb, cv, cs, t_end, dt, 
 BAND = 1e-6
 
 
-@nb.njit(fastmath=CONTRACT, cache=True)
+@nb.njit(fastmath=CONTRACT, forceinline=True, cache=True)
 def _sample(p, fast, act, y, s, v, xs, zs, n, wheelbase, lim, ext, jf, jr):
     """The constraints' signals at one recorded sample (``pass_signals``'s to rounding: the
     sine and cosine are the model's series),
