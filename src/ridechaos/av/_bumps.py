@@ -635,6 +635,10 @@ def crossing_speeds(bumps, vehicle: Vehicle = Vehicle(), limits: CrossingLimits 
         Speeds per bump in one batched round of the scan (default 6).
     autoware : AutowareParams, optional
         The line that ``autoware_kmh`` is computed with (default: Autoware's own defaults).
+    _reference : bool
+        Private: the search as first written (every search pass integrated whole on
+        ``roads_kernel`` and judged by ``ride``'s measures), which the fast search must answer
+        as, to the last bit (``tests/test_av.py``, ``benchmarks/bench_bumps.py --reference``).
 
     Returns
     -------
