@@ -556,7 +556,9 @@ def build_app(initial: dict | None = None):
                pn.Column(progress_label, progress)),
         window_note, picked, f_bif, f_strip, legend, strip_note, f_lle, downloads))  # fmt: skip
     update_one()
-    run_window(init["from"], init["to"], init["speeds"], push=False)
+    # the first window once the page has loaded: its worker's callbacks need the session (started
+    # while the page was still being served, its result could be lost and the diagram stay empty)
+    pn.state.onload(lambda: run_window(init["from"], init["to"], init["speeds"], push=False))
     return page
 
 
